@@ -1,0 +1,312 @@
+"""The core language the surface CPL is lowered to.
+
+Frozen dataclasses; every node has a `span` (not part of equality).  Variable names are
+resolved: a local that shadows another visible binding gets a fresh name containing
+`#:` (which the reader can never produce), as do expander temporaries, so a core
+program has no shadowing.  Names of globals are kept.
+
+Values held by `Const` are runtime data: int / Fraction, str, True (T), None (NIL),
+`Keyword`, `Symbol` (quoted symbols) and tuples (non-empty quoted lists).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from fractions import Fraction
+from typing import Union
+
+from seecer.cpl.forms import Keyword, Symbol
+from seecer.dec.syntax import NO_SPAN, Span
+
+Value = Union[int, Fraction, str, bool, None, Keyword, Symbol, tuple]
+
+DESIGNATOR_KINDS = ("action", "motion", "location", "object")
+
+
+@dataclass(frozen=True)
+class Const:
+    """A literal value."""
+
+    value: Value
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
+class VarRef:
+    """Read a variable (local or global)."""
+
+    name: str
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
+class SetVar:
+    """Assign a variable; the value of the node is the assigned value."""
+
+    name: str
+    expr: Expr
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
+class If:
+    """`(if test then else)`; `test` is true unless NIL."""
+
+    test: Expr
+    then: Expr
+    else_: Expr
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
+class Seq:
+    """Evaluate in order, value of the last (NIL if empty)."""
+
+    exprs: tuple[Expr, ...]
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
+class Let:
+    """Sequential bindings (each init sees the earlier ones), then the body."""
+
+    bindings: tuple[tuple[str, Expr], ...]
+    body: Expr
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
+class Params:
+    """A lambda list: required names, `&optional` (name, default) pairs, `&rest` name."""
+
+    required: tuple[str, ...] = ()
+    optional: tuple[tuple[str, Expr], ...] = ()
+    rest: str | None = None
+
+    def accepts(self, n: int) -> bool:
+        """Whether a call with `n` arguments fits this lambda list."""
+        if n < len(self.required):
+            return False
+        return self.rest is not None or n <= len(self.required) + len(self.optional)
+
+    def describe(self) -> str:
+        """`2`, `1 to 3` or `at least 1` arguments."""
+        low = len(self.required)
+        if self.rest is not None:
+            return f"at least {low}"
+        high = low + len(self.optional)
+        return str(low) if low == high else f"{low} to {high}"
+
+
+@dataclass(frozen=True)
+class Lambda:
+    """An anonymous function (a closure at run time)."""
+
+    params: Params
+    body: Expr
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
+class FunctionRef:
+    """`#'name`: the function value of a defun or builtin."""
+
+    name: str
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
+class Call:
+    """Call a named function (a builtin of `BUILTINS` or a defun) or a function value."""
+
+    fn: str | Expr
+    args: tuple[Expr, ...]
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
+class Block:
+    """A named exit point; `name` None is the implicit block of loops (`return`)."""
+
+    name: str | None
+    body: Expr
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
+class ReturnFrom:
+    """Leave the lexically enclosing block `name` with a value."""
+
+    name: str | None
+    value: Expr
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
+class Loop:
+    """`while test: body; step` — value NIL; results are read from variables afterwards."""
+
+    test: Expr
+    body: Expr
+    step: Expr
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
+class Designator:
+    """`(a kind (key value) ...)`: build a designator; keys are keyword names."""
+
+    kind: str
+    props: tuple[tuple[str, Expr], ...]
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
+class Perform:
+    """`(exe:perform d)`: the world executes the designator and returns a value."""
+
+    designator: Expr
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
+class Par:
+    """`cpl:par`: children run concurrently; all must succeed; value NIL."""
+
+    children: tuple[Expr, ...]
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
+class SeqPlan:
+    """`cpl:seq`: children in order; value of the last."""
+
+    children: tuple[Expr, ...]
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
+class Pursue:
+    """`cpl:pursue`: children run concurrently; the first to finish ends the others."""
+
+    children: tuple[Expr, ...]
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
+class TryInOrder:
+    """`cpl:try-in-order`: the value of the first child that does not fail."""
+
+    children: tuple[Expr, ...]
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
+class Handler:
+    """One clause of with-failure-handling: condition type, variable (or None), body."""
+
+    condition: str
+    var: str | None
+    body: Expr
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
+class WithFailureHandling:
+    """Run `body`; a failure matching a clause runs its handler, which may `Retry`.
+
+    The expander wraps this node in `Block(None, ...)`, so `(return v)` in a handler
+    (or the body) leaves the form with `v`.  A handler that ends normally declines:
+    the failure propagates.
+    """
+
+    clauses: tuple[Handler, ...]
+    body: Expr
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
+class Retry:
+    """`(retry)` inside a handler: run the body of the enclosing with-failure-handling again."""
+
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
+class Fail:
+    """`(cpl:fail ...)`: condition is a symbol (type) or string (message) expression."""
+
+    condition: Expr
+    args: tuple[Expr, ...]
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
+class Print:
+    """`print` (value: its argument) or `format` (args[0] is the control string)."""
+
+    op: str
+    args: tuple[Expr, ...]
+    to_string: bool = False
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+Expr = Union[
+    Const,
+    VarRef,
+    SetVar,
+    If,
+    Seq,
+    Let,
+    Lambda,
+    FunctionRef,
+    Call,
+    Block,
+    ReturnFrom,
+    Loop,
+    Designator,
+    Perform,
+    Par,
+    SeqPlan,
+    Pursue,
+    TryInOrder,
+    WithFailureHandling,
+    Retry,
+    Fail,
+    Print,
+]
+
+NIL = Const(None)
+
+
+@dataclass(frozen=True)
+class FunctionDef:
+    """A `defun` (or `def-cram-function`); its body is wrapped in `Block(name, ...)`."""
+
+    name: str
+    params: Params
+    body: Expr
+    doc: str | None = None
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
+class GlobalDef:
+    """A `defparameter` / `defvar` (kind), initialised in program order."""
+
+    name: str
+    init: Expr
+    kind: str = "defparameter"
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
+class Program:
+    """An expanded plan file: functions by name and globals in order."""
+
+    functions: dict[str, FunctionDef]
+    globals: tuple[GlobalDef, ...] = ()
+
+    def function(self, name: str) -> FunctionDef:
+        """The function called `name` (case-insensitive)."""
+        return self.functions[name.upper()]

@@ -1,0 +1,250 @@
+"""Expand-and-check: lower surface CPL forms to the core language of `core.py`.
+
+Everything that can be found before running is found here and raised as a located
+`CplError`: unsupported forms, unknown functions, unbound variables, wrong arities,
+`return` outside a block, `(retry)` outside a handler.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+from seecer.cpl import core as c
+from seecer.cpl.builtins import BUILTINS, arity_text
+from seecer.cpl.errors import CplError
+from seecer.cpl.forms import Form, Keyword, Number, SList, String, Symbol, head_name, show
+from seecer.cpl.lowering import error, nargs, seq, slist, symbol
+from seecer.cpl.scope import Scope
+from seecer.cpl.specials import SPECIALS
+
+DEFUNS = ("DEFUN", "DEF-CRAM-FUNCTION", "DEF-TOP-LEVEL-CRAM-FUNCTION")
+GLOBAL_DEFS = ("DEFPARAMETER", "DEFVAR", "DEFCONSTANT")
+IGNORED_TOPLEVEL = ("IN-PACKAGE", "DEFPACKAGE", "DECLAIM")
+
+
+def expand_program(forms: Sequence[Form]) -> c.Program:
+    """Expand a file's top-level forms into a `Program`."""
+    return Expander(forms).program()
+
+
+def expand_expr(form: Form, variables: Sequence[str] = ()) -> c.Expr:
+    """Expand one expression with the given (upper-case) variable names bound; for tests."""
+    ex = Expander([])
+    scope = Scope()
+    for name in variables:
+        scope = scope.with_var(name, name)
+    return ex.expr(form, scope)
+
+
+@dataclass(frozen=True)
+class _RawParams:
+    """A parsed lambda list whose defaults are not yet expanded."""
+
+    required: tuple[Symbol, ...]
+    optional: tuple[tuple[Symbol, Form | None], ...]
+    rest: Symbol | None
+
+    def arity(self) -> c.Params:
+        """Only the shape, for arity checks (defaults are placeholders)."""
+        return c.Params(
+            tuple(s.name for s in self.required),
+            tuple((s.name, c.NIL) for s, _ in self.optional),
+            self.rest.name if self.rest else None,
+        )
+
+
+class Expander:
+    """Expands the forms of one program; holds the names defined at top level."""
+
+    def __init__(self, forms: Sequence[Form]) -> None:
+        self.forms = list(forms)
+        self.functions: dict[str, c.Params] = {}
+        self.globals: set[str] = set()
+        self._counter = 0
+
+    # ------------------------------------------------------------ names
+    def fresh(self, base: str) -> str:
+        """A variable name no source program can mention."""
+        self._counter += 1
+        return f"#:{base}.{self._counter}"
+
+    def bind(self, scope: Scope, form: Form) -> tuple[str, Scope]:
+        """Bind the variable `form` lexically: its core name and the new scope."""
+        sym = symbol(form, "a variable name")
+        if sym.name in self.globals:
+            raise error(f"cannot bind global variable {sym.name} (dynamic binding)", sym)
+        core = self.fresh(sym.name) if sym.name in scope.vars else sym.name
+        return core, scope.with_var(sym.name, core)
+
+    def variable(self, form: Symbol, scope: Scope) -> str:
+        """The core name of a variable reference, or an unbound-variable error."""
+        if form.name in scope.vars:
+            return scope.vars[form.name]
+        if form.name in self.globals:
+            return form.name
+        raise error(f"unbound variable {form.name}", form)
+
+    # ------------------------------------------------------------ top level
+    def program(self) -> c.Program:
+        """Collect names first (so calls may precede definitions), then expand bodies."""
+        raw: dict[str, tuple[SList, _RawParams]] = {}
+        for form in self.forms:
+            name = head_name(form)
+            if not isinstance(form, SList) or name is None:
+                raise error(f"unsupported top-level form {show(form)}", form)
+            if name in DEFUNS:
+                fname, params = self._declare_function(form)
+                raw[fname] = (form, params)
+            elif name in GLOBAL_DEFS:
+                args = nargs(form, 1, 3)
+                gname = symbol(args[0], "a variable name").name
+                self.globals.add(gname)
+            elif name not in IGNORED_TOPLEVEL:
+                raise error(f"unsupported top-level form {show(form)}", form)
+        functions: dict[str, c.FunctionDef] = {}
+        globals_: list[c.GlobalDef] = []
+        for form in self.forms:
+            assert isinstance(form, SList)
+            name = head_name(form)
+            if name in DEFUNS:
+                fname = symbol(form.items[1], "a function name").name
+                functions[fname] = self._function(form, fname, raw[fname][1])
+            elif name in GLOBAL_DEFS:
+                args = form.items[1:]
+                init = self.expr(args[1], Scope()) if len(args) > 1 else c.NIL
+                kind = "defvar" if name == "DEFVAR" else "defparameter"
+                globals_.append(c.GlobalDef(args[0].name, init, kind, form.span))  # type: ignore[union-attr]
+        return c.Program(functions, tuple(globals_))
+
+    def _declare_function(self, form: SList) -> tuple[str, _RawParams]:
+        args = nargs(form, 2, None)
+        name = symbol(args[0], "a function name")
+        if name.name in self.functions:
+            raise error(f"function {name.name} is defined twice", name)
+        if name.name in BUILTINS or name.name in SPECIALS:
+            raise error(f"cannot redefine the builtin {name.name}", name)
+        params = self._lambda_list(args[1])
+        self.functions[name.name] = params.arity()
+        return name.name, params
+
+    def _function(self, form: SList, name: str, raw: _RawParams) -> c.FunctionDef:
+        body_forms = list(form.items[3:])
+        doc = None
+        if len(body_forms) > 1 and isinstance(body_forms[0], String):
+            doc = body_forms.pop(0).value  # type: ignore[union-attr]
+        params, scope = self._params(raw, Scope().with_block(name))
+        body = c.Block(name, self.body(body_forms, scope, form), form.span)
+        return c.FunctionDef(name, params, body, doc, form.span)
+
+    def _lambda_list(self, form: Form) -> _RawParams:
+        if isinstance(form, Symbol) and form.name == "NIL":
+            return _RawParams((), (), None)
+        items = slist(form, "a lambda list").items
+        required: list[Symbol] = []
+        optional: list[tuple[Symbol, Form | None]] = []
+        rest: Symbol | None = None
+        mode = "required"
+        for i, item in enumerate(items):
+            name = item.name if isinstance(item, Symbol) else None
+            if name in ("&OPTIONAL", "&REST", "&BODY") and mode == "required" or (
+                name in ("&REST", "&BODY") and mode == "optional"
+            ):
+                mode = "optional" if name == "&OPTIONAL" else "rest"
+                continue
+            if name is not None and name.startswith("&"):
+                raise error(f"lambda-list keyword {name} is not supported", item)
+            if mode == "required":
+                required.append(symbol(item, "a parameter name"))
+            elif mode == "optional":
+                if isinstance(item, SList):
+                    if not 1 <= len(item.items) <= 2:
+                        raise error("&optional parameter must be (name default)", item)
+                    default = item.items[1] if len(item.items) == 2 else None
+                    optional.append((symbol(item.items[0], "a parameter name"), default))
+                else:
+                    optional.append((symbol(item, "a parameter name"), None))
+            else:
+                if rest is not None or i != len(items) - 1:
+                    raise error("&rest takes exactly one parameter, at the end", item)
+                rest = symbol(item, "a parameter name")
+        if mode == "rest" and rest is None:
+            raise error("&rest needs a parameter name", form)
+        names = [s.name for s in required] + [s.name for s, _ in optional]
+        names += [rest.name] if rest else []
+        if len(set(names)) != len(names):
+            raise error("duplicate parameter name", form)
+        return _RawParams(tuple(required), tuple(optional), rest)
+
+    def _params(self, raw: _RawParams, scope: Scope) -> tuple[c.Params, Scope]:
+        """Bind the parameters in order; defaults see the parameters before them."""
+        required = []
+        for sym in raw.required:
+            name, scope = self.bind(scope, sym)
+            required.append(name)
+        optional = []
+        for sym, default in raw.optional:
+            value = self.expr(default, scope) if default is not None else c.NIL
+            name, scope = self.bind(scope, sym)
+            optional.append((name, value))
+        rest = None
+        if raw.rest is not None:
+            rest, scope = self.bind(scope, raw.rest)
+        return c.Params(tuple(required), tuple(optional), rest), scope
+
+    # ------------------------------------------------------------ expressions
+    def body(self, forms: Sequence[Form], scope: Scope, where: Form) -> c.Expr:
+        """An implicit progn; leading `(declare ...)` forms are skipped."""
+        forms = list(forms)
+        while forms and head_name(forms[0]) == "DECLARE":
+            forms.pop(0)
+        if not forms:
+            return c.Const(None, where.span)
+        return seq([self.expr(f, scope) for f in forms], where.span)
+
+    def expr(self, form: Form, scope: Scope) -> c.Expr:
+        """Expand one form in `scope`."""
+        if isinstance(form, Number | String):
+            return c.Const(form.value, form.span)
+        if isinstance(form, Keyword):
+            return c.Const(Keyword(form.name), form.span)
+        if isinstance(form, Symbol):
+            if form.name == "NIL":
+                return c.Const(None, form.span)
+            if form.name == "T":
+                return c.Const(True, form.span)
+            return c.VarRef(self.variable(form, scope), form.span)
+        if not form.items:
+            return c.Const(None, form.span)
+        head = form.items[0]
+        if isinstance(head, Symbol):
+            special = SPECIALS.get(head.name)
+            if special is not None:
+                return special(self, form, scope)
+            return self.call(head, form.items[1:], scope, form)
+        if head_name(head) == "LAMBDA":
+            fn = self.expr(head, scope)
+            return c.Call(fn, self.exprs(form.items[1:], scope), form.span)
+        raise error(f"illegal function call {show(form)}", form)
+
+    def exprs(self, forms: Sequence[Form], scope: Scope) -> tuple[c.Expr, ...]:
+        return tuple(self.expr(f, scope) for f in forms)
+
+    def call(self, head: Symbol, args: Sequence[Form], scope: Scope, form: Form) -> c.Expr:
+        """A call of a named function, arity-checked."""
+        self.check_arity(head, len(args), form)
+        return c.Call(head.name, self.exprs(args, scope), form.span)
+
+    def check_arity(self, head: Symbol, n: int, form: Form) -> None:
+        """Raise unless `head` names a known function that accepts `n` arguments."""
+        name = head.name
+        if name in self.functions:
+            params = self.functions[name]
+            if not params.accepts(n):
+                raise error(f"{name} expects {params.describe()} arguments, got {n}", form)
+        elif name in BUILTINS:
+            low, high = BUILTINS[name]
+            if n < low or (high is not None and n > high):
+                raise error(f"{name} expects {arity_text(name)} arguments, got {n}", form)
+        else:
+            raise error(f"unknown function or unsupported form {name} in {show(form)}", form)

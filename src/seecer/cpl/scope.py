@@ -1,0 +1,34 @@
+"""Lexical scope used while expanding: variables, blocks, handler and retry-counter context."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+from types import MappingProxyType
+from typing import Mapping
+
+
+
+@dataclass(frozen=True)
+class Scope:
+    """What is visible at a point of the source; every change returns a new scope."""
+
+    vars: Mapping[str, str] = field(default_factory=lambda: MappingProxyType({}))  # source name -> core name
+    blocks: frozenset[str | None] = frozenset()  # source block names (None: `return`)
+    in_handler: bool = False  # `(retry)` allowed
+    counters: Mapping[str, str] = field(default_factory=lambda: MappingProxyType({}))  # retry counter -> core variable
+
+    def with_var(self, source: str, core: str) -> Scope:
+        """`source` now refers to the core variable `core`."""
+        return replace(self, vars=MappingProxyType({**self.vars, source: core}))
+
+    def with_block(self, name: str | None) -> Scope:
+        """Inside a block called `name` (None: the implicit block of loops)."""
+        return replace(self, blocks=self.blocks | {name})
+
+    def with_counter(self, source: str, core: str) -> Scope:
+        """Inside `with-retry-counters` declaring `source`."""
+        return replace(self, counters=MappingProxyType({**self.counters, source: core}))
+
+    def handler(self) -> Scope:
+        """Inside a failure-handler clause."""
+        return replace(self, in_handler=True)

@@ -1,0 +1,701 @@
+"""Instantiate typed formulas over finite sorts into ground formulas.
+
+Formulas are compiled once into Python closures `env -> ground formula`, with
+negation pushed inward (each closure knows its polarity). Quantifiers bind
+their variables one at a time and evaluate every part of the body as soon as
+its variables are bound, so a part that decides the instance (a false
+conjunct, a true disjunct) prunes the rest of the enumeration: only instances
+that can matter are ever built.
+
+Atoms whose arguments fall outside their sorts (`time+1` past the horizon, a
+height out of range, `Happens` at the last timepoint) make the instance they
+occur in drop out, as in the DEC reasoner.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from seecer.dec import ir
+from seecer.dec.cnf import GF, mk_and, mk_or, neg
+from seecer.dec.domain import Domain
+from seecer.errors import DecSemanticError
+
+Env = dict[str, ir.Value]
+TermFn = Callable[[Env], ir.Value]
+FormFn = Callable[[Env], GF]
+
+EFFECT_PREDICATES = ("Initiates", "Terminates", "Releases", "Trajectory", "AntiTrajectory")
+CLIP_PREDICATES = ("Clipped", "Declipped")
+
+
+class Out(Exception):
+    """Raised when an instance mentions an atom outside its sorts: the instance is dropped."""
+
+
+OUT = Out()
+
+
+class AtomPool:
+    """Maps ground atoms (pred, args) to SAT variables and back (cf. PySAT's IDPool)."""
+
+    def __init__(self) -> None:
+        self.ids: dict[tuple, int] = {}
+        self.keys: list[tuple | None] = [None]
+
+    def var(self, key: tuple) -> int:
+        v = self.ids.get(key)
+        if v is None:
+            v = len(self.keys)
+            self.ids[key] = v
+            self.keys.append(key)
+        return v
+
+    def new_aux(self) -> int:
+        self.keys.append(None)
+        return len(self.keys) - 1
+
+    @property
+    def top(self) -> int:
+        return len(self.keys) - 1
+
+
+@dataclass
+class Definition:
+    """A definitional sentence `[vars] body -> P(head)` used to complete P."""
+
+    pred: str
+    head: tuple[ir.Term, ...]
+    body: ir.Formula
+    variables: tuple[tuple[str, str], ...]
+    index: int
+
+
+def _head_key(term: ir.Term) -> str | None:
+    """Index key of the first head argument: its constructor name, if fixed."""
+    if isinstance(term, ir.TCtor):
+        return term.name
+    if isinstance(term, ir.TConst):
+        return repr(term.value)
+    return None
+
+
+def _value_key(value: ir.Value) -> str:
+    if isinstance(value, tuple):
+        return value[0]
+    return repr(value)
+
+
+class Grounder:
+    """Compiles and instantiates formulas of one domain over a fixed time range."""
+
+    def __init__(self, dom: Domain, pool: AtomPool) -> None:
+        self.dom = dom
+        self.pool = pool
+        self.tmin, self.tmax = dom.time_range()
+        # Definitions per predicate, indexed by the head's first argument.
+        self.definitions: dict[str, dict[str | None, list[Definition]]] = {}
+        self.completed: set[str] = set()
+        self._def_cache: dict[tuple, GF] = {}
+        self._def_fns: dict[tuple, FormFn] = {}
+        self._cause_cache: dict[tuple, GF] = {}
+        self._computed = set(EFFECT_PREDICATES)
+        # Atoms fixed while grounding (never SAT variables), e.g. Happens at the last time.
+        self.fixed: dict[tuple, bool] = {}
+
+    # ------------------------------------------------------------ definitions
+
+    def add_definition(self, d: Definition) -> None:
+        by_key = self.definitions.setdefault(d.pred, {})
+        key = _head_key(d.head[0]) if d.head else None
+        by_key.setdefault(key, []).append(d)
+
+    def candidates(self, pred: str, args: tuple) -> list[Definition]:
+        by_key = self.definitions.get(pred)
+        if not by_key:
+            return []
+        out = by_key.get(None, [])
+        if args:
+            keyed = by_key.get(_value_key(args[0]))
+            if keyed:
+                out = out + keyed if out else keyed
+        return out
+
+    def defined_value(self, pred: str, args: tuple) -> GF:
+        """The disjunction of the bodies of `pred`'s definitions matching `args`."""
+        key = (pred, args)
+        cached = self._def_cache.get(key)
+        if cached is not None:
+            return cached
+        parts = []
+        for d in self.candidates(pred, args):
+            env: Env = {}
+            if not self._unify_all(d.head, args, env):
+                continue
+            parts.append(self._definition_body(d, env))
+        result = mk_or(parts)
+        self._def_cache[key] = result
+        return result
+
+    def _definition_body(self, d: Definition, env: Env) -> GF:
+        rest = tuple((n, s) for n, s in d.variables if n not in env)
+        key = (d.index, frozenset(env))
+        fn = self._def_fns.get(key)
+        if fn is None:
+            body = d.body
+            if rest:
+                body = ir.FQuant("exists", rest, body)
+            fn = self.compile(body, True)
+            self._def_fns[key] = fn
+        try:
+            return fn(env)
+        except Out:
+            return False
+
+    def _unify_all(self, pats: tuple[ir.Term, ...], values: tuple, env: Env) -> bool:
+        for p, v in zip(pats, values, strict=True):
+            if not self._unify(p, v, env):
+                return False
+        return True
+
+    def _unify(self, pat: ir.Term, value: ir.Value, env: Env) -> bool:
+        if isinstance(pat, ir.TVar):
+            bound = env.get(pat.name, _UNBOUND)
+            if bound is not _UNBOUND:
+                return bound == value
+            if not self.dom.in_sort(value, pat.sort):
+                return False
+            env[pat.name] = value
+            return True
+        if isinstance(pat, ir.TConst):
+            return pat.value == value
+        if isinstance(pat, ir.TCtor):
+            if not (isinstance(value, tuple) and value[0] == pat.name):
+                return False
+            return self._unify_all(pat.args, value[1:], env)
+        # Arithmetic or function terms: solvable only once their variables are bound.
+        missing = ir.term_vars(pat) - env.keys()
+        if missing:
+            return self._unify_arith(pat, value, env, missing)
+        try:
+            return self.compile_term(pat)(env) == value
+        except Out:
+            return False
+
+    def _unify_arith(self, pat: ir.Term, value: ir.Value, env: Env, missing) -> bool:
+        """Solve `v + e = value` / `v - e = value` / `e + v = value` for one variable v."""
+        if not isinstance(value, int) or len(missing) != 1 or not isinstance(pat, ir.TArith):
+            raise DecSemanticError(
+                "cannot match this argument of a definition: make it a variable or constant",
+                pat.span,
+            )
+        left, right = pat.left, pat.right
+        if pat.op == "+" and isinstance(left, ir.TVar) and left.name in missing:
+            return self._unify(left, value - self.compile_term(right)(env), env)
+        if pat.op == "+" and isinstance(right, ir.TVar) and right.name in missing:
+            return self._unify(right, value - self.compile_term(left)(env), env)
+        if pat.op == "-" and isinstance(left, ir.TVar) and left.name in missing:
+            return self._unify(left, value + self.compile_term(right)(env), env)
+        raise DecSemanticError(
+            "cannot match this argument of a definition: make it a variable or constant",
+            pat.span,
+        )
+
+    # ------------------------------------------------------------ causes
+
+    def causes(self, pred: str, fluent: ir.Value, time: int) -> GF:
+        """{e} Happens(e,time) & pred(e,fluent,time): the events that initiate (...) fluent."""
+        key = (pred, fluent, time)
+        cached = self._cause_cache.get(key)
+        if cached is not None:
+            return cached
+        parts = []
+        for d in self._fluent_candidates(pred, fluent):
+            env: Env = {}
+            if not (self._unify(d.head[1], fluent, env) and self._unify(d.head[2], time, env)):
+                continue
+            parts.append(self._cause_body(d, env))
+        result = mk_or(parts)
+        self._cause_cache[key] = result
+        return result
+
+    def _fluent_candidates(self, pred: str, fluent: ir.Value) -> list[Definition]:
+        index = self._fluent_index.get(pred)
+        if index is None:
+            index = {}
+            for group in self.definitions.get(pred, {}).values():
+                for d in group:
+                    index.setdefault(_head_key(d.head[1]), []).append(d)
+            self._fluent_index[pred] = index
+        out = index.get(None, [])
+        keyed = index.get(_value_key(fluent))
+        if keyed:
+            out = out + keyed if out else keyed
+        return out
+
+    @property
+    def _fluent_index(self) -> dict[str, dict[str | None, list[Definition]]]:
+        if not hasattr(self, "_fluent_index_store"):
+            self._fluent_index_store: dict = {}
+        return self._fluent_index_store
+
+    def _cause_body(self, d: Definition, env: Env) -> GF:
+        key = ("cause", d.index, frozenset(env))
+        fn = self._def_fns.get(key)
+        if fn is None:
+            happens = ir.FAtom("Happens", (d.head[0], d.head[2]))
+            body: ir.Formula = ir.FAnd((happens, d.body))
+            rest = tuple((n, s) for n, s in d.variables if n not in env)
+            if rest:
+                body = ir.FQuant("exists", rest, body)
+            fn = self.compile(body, True)
+            self._def_fns[key] = fn
+        try:
+            return fn(env)
+        except Out:
+            return False
+
+    def clipped(self, pred: str, t1: int, fluent: ir.Value, t2: int) -> GF:
+        """Clipped(t1,f,t2): some event terminates f at t with t1 <= t < t2 (Declipped: initiates)."""
+        kind = "Terminates" if pred == "Clipped" else "Initiates"
+        return mk_or(self.causes(kind, fluent, t) for t in range(max(t1, self.tmin), t2))
+
+    # ------------------------------------------------------------ terms
+
+    def compile_term(self, t: ir.Term) -> TermFn:
+        if isinstance(t, ir.TVar):
+            name = t.name
+            return lambda env: env[name]
+        if isinstance(t, ir.TConst):
+            value = t.value
+            return lambda env: value
+        if isinstance(t, ir.TCtor):
+            return self._compile_app(t)
+        if isinstance(t, ir.TFunc):
+            return self._compile_func(t)
+        if isinstance(t, ir.TArith):
+            return _compile_arith(t.op, self.compile_term(t.left), self.compile_term(t.right))
+        inner = self.compile_term(t.operand)
+        return lambda env: -inner(env)
+
+    def _checked_args(self, args: tuple[ir.Term, ...], sorts: tuple[str, ...]) -> list[TermFn]:
+        """Argument closures that raise Out when a value falls outside the position's sort."""
+        dom = self.dom
+        fns = []
+        for a, sort in zip(args, sorts, strict=True):
+            fn = self.compile_term(a)
+            if self._needs_check(a, sort):
+                fns.append(_checked(fn, sort, dom))
+            else:
+                fns.append(fn)
+        return fns
+
+    def _needs_check(self, a: ir.Term, sort: str) -> bool:
+        if isinstance(a, (ir.TArith, ir.TNeg, ir.TFunc)):
+            return True
+        if isinstance(a, ir.TConst):
+            return not self.dom.in_sort(a.value, sort)
+        return not self.dom.is_subsort(a.sort, sort)
+
+    def _compile_app(self, t: ir.TCtor) -> TermFn:
+        sym = self.dom.symbols[t.name]
+        name = t.name
+        fns = self._checked_args(t.args, sym.arg_sorts)
+        if not fns:
+            value = (name,)
+            return lambda env: value
+        if len(fns) == 1:
+            f0 = fns[0]
+            return lambda env: (name, f0(env))
+        if len(fns) == 2:
+            f0, f1 = fns
+            return lambda env: (name, f0(env), f1(env))
+        return lambda env: (name, *[f(env) for f in fns])
+
+    def _compile_func(self, t: ir.TFunc) -> TermFn:
+        sym = self.dom.symbols[t.name]
+        fns = self._checked_args(t.args, sym.arg_sorts)
+        table = self.dom.function_tables.get(t.name, {})
+        name, span = t.name, t.span
+
+        def value(env: Env) -> ir.Value:
+            args = tuple(f(env) for f in fns)
+            try:
+                return table[args]
+            except KeyError:
+                shown = ", ".join(ir.format_value(a) for a in args)
+                raise DecSemanticError(
+                    f"function {name} has no value for ({shown}); "
+                    f"give one with {name}({shown})=...",
+                    span,
+                ) from None
+
+        return value
+
+    # ------------------------------------------------------------ formulas
+
+    def compile(self, f: ir.Formula, pol: bool) -> FormFn:
+        """A closure computing the ground formula f (or its negation when pol is False)."""
+        if isinstance(f, ir.FAtom):
+            return self._compile_atom(f, pol)
+        if isinstance(f, ir.FCmp):
+            return self._compile_cmp(f, pol)
+        if isinstance(f, ir.FNot):
+            return self.compile(f.operand, not pol)
+        if isinstance(f, ir.FBool):
+            value = f.value == pol
+            return lambda env: value
+        if isinstance(f, ir.FQuant):
+            return self._compile_quant(f, pol)
+        conj = _conjuncts(f, pol)
+        if len(conj) > 1:
+            return _compile_junction(
+                [self.compile(g, p) for g, p in _cheap_first(conj, self)], conjunctive=True
+            )
+        disj = _disjuncts(f, pol)
+        if len(disj) > 1:
+            return _compile_junction(
+                [self.compile(g, p) for g, p in _cheap_first(disj, self)], conjunctive=False
+            )
+        g, p = (conj or disj)[0]
+        return self.compile(g, p)
+
+    def _compile_cmp(self, f: ir.FCmp, pol: bool) -> FormFn:
+        left = self.compile_term(f.left)
+        right = self.compile_term(f.right)
+        op = f.op
+        test = _COMPARE[op]
+        if pol:
+            return lambda env: test(left(env), right(env))
+        return lambda env: not test(left(env), right(env))
+
+    def _compile_atom(self, f: ir.FAtom, pol: bool) -> FormFn:
+        pred = f.pred
+        sym = self.dom.symbols[pred]
+        fns = self._checked_args(f.args, sym.arg_sorts)
+        if pred in self._computed:
+            return self._compile_computed(pred, fns, pol)
+        if pred in CLIP_PREDICATES:
+            f0, f1, f2 = fns
+
+            def clip(env: Env) -> GF:
+                return self.clipped(pred, f0(env), f1(env), f2(env))
+
+            return clip if pol else (lambda env: neg(clip(env)))
+        pool = self.pool
+        ids = pool.ids
+        fixed = self.fixed
+        is_happens = pred == "Happens"
+        tmax = self.tmax
+
+        def atom(env: Env) -> GF:
+            args = tuple(fn(env) for fn in fns)
+            if is_happens and args[1] == tmax:
+                raise OUT
+            key = (pred, args)
+            v = ids.get(key)
+            if v is None:
+                known = fixed.get(key)
+                if known is not None:
+                    return known == pol
+                v = pool.var(key)
+            return v if pol else -v
+
+        return atom
+
+    def _compile_computed(self, pred: str, fns: list[TermFn], pol: bool) -> FormFn:
+        def value(env: Env) -> GF:
+            args = tuple(fn(env) for fn in fns)
+            g = self.defined_value(pred, args)
+            return g if pol else neg(g)
+
+        return value
+
+    def _compile_quant(self, f: ir.FQuant, pol: bool) -> FormFn:
+        return self._quant_loop(f, pol).run
+
+    def _quant_loop(self, f: ir.FQuant, pol: bool) -> _QuantLoop:
+        universal = (f.kind == "forall") == pol
+        variables = list(f.variables)
+        body = f.body
+        # Merge directly nested quantifiers of the same mode.
+        while isinstance(body, ir.FQuant) and ((body.kind == "forall") == pol) == universal:
+            variables.extend(body.variables)
+            body = body.body
+        parts = _disjuncts(body, pol) if universal else _conjuncts(body, pol)
+        qnames = {n for n, _ in variables}
+        infos = []
+        for g, p in parts:
+            infos.append((self.compile(g, p), ir.free_vars(g) & qnames, _cost_class(g, self)))
+        order = _binding_order(variables, infos, self.dom)
+        return _QuantLoop(self.dom, order, infos, universal)
+
+    def ground_sentence(self, f: ir.Formula, sink: Callable[[GF], None]) -> None:
+        """Hand each top-level instance of a closed formula to sink (dropped ones vanish)."""
+        try:
+            if isinstance(f, ir.FQuant) and f.kind == "forall":
+                self._quant_loop(f, True).run({}, sink=sink)
+            else:
+                sink(self.compile(f, True)({}))
+        except Out:
+            pass
+
+
+_UNBOUND = object()
+
+
+def _checked(fn: TermFn, sort: str, dom: Domain) -> TermFn:
+    members = dom.domain_set(sort) if not dom.is_integer_sort(sort) else None
+    if members is None:
+        rng = dom.ranges.get(sort)
+        if rng is None:
+            return fn
+        lo, hi = rng
+
+        def check_int(env: Env) -> ir.Value:
+            v = fn(env)
+            if not (isinstance(v, int) and lo <= v <= hi):
+                raise OUT
+            return v
+
+        return check_int
+
+    def check(env: Env) -> ir.Value:
+        v = fn(env)
+        if v not in members:
+            raise OUT
+        return v
+
+    return check
+
+
+def _compile_arith(op: str, left: TermFn, right: TermFn) -> TermFn:
+    if op == "+":
+        return lambda env: left(env) + right(env)
+    if op == "-":
+        return lambda env: left(env) - right(env)
+    if op == "*":
+        return lambda env: left(env) * right(env)
+    if op == "/":
+        return lambda env: _div(left(env), right(env))
+    return lambda env: _mod(left(env), right(env))
+
+
+def _div(a: int, b: int) -> int:
+    if b == 0:
+        raise OUT
+    q = abs(a) // abs(b)
+    return q if (a >= 0) == (b >= 0) else -q
+
+
+def _mod(a: int, b: int) -> int:
+    if b == 0:
+        raise OUT
+    return a - b * _div(a, b)
+
+
+_COMPARE = {
+    "=": lambda a, b: a == b,
+    "!=": lambda a, b: a != b,
+    "<": lambda a, b: a < b,
+    "<=": lambda a, b: a <= b,
+    ">": lambda a, b: a > b,
+    ">=": lambda a, b: a >= b,
+}
+
+
+def _conjuncts(f: ir.Formula, pol: bool) -> list[tuple[ir.Formula, bool]]:
+    """Parts whose conjunction is f (at polarity pol)."""
+    if isinstance(f, ir.FNot):
+        return _conjuncts(f.operand, not pol)
+    if isinstance(f, ir.FAnd) and pol:
+        return [c for p in f.parts for c in _conjuncts(p, True)]
+    if isinstance(f, ir.FOr) and not pol:
+        return [c for p in f.parts for c in _conjuncts(p, False)]
+    if isinstance(f, ir.FImp) and not pol:
+        return _conjuncts(f.left, True) + _conjuncts(f.right, False)
+    if isinstance(f, ir.FIff) and pol:
+        return [(ir.FImp(f.left, f.right), True), (ir.FImp(f.right, f.left), True)]
+    return [(f, pol)]
+
+
+def _disjuncts(f: ir.Formula, pol: bool) -> list[tuple[ir.Formula, bool]]:
+    """Parts whose disjunction is f (at polarity pol)."""
+    if isinstance(f, ir.FNot):
+        return _disjuncts(f.operand, not pol)
+    if isinstance(f, ir.FOr) and pol:
+        return [c for p in f.parts for c in _disjuncts(p, True)]
+    if isinstance(f, ir.FAnd) and not pol:
+        return [c for p in f.parts for c in _disjuncts(p, False)]
+    if isinstance(f, ir.FImp) and pol:
+        return _disjuncts(f.left, False) + _disjuncts(f.right, True)
+    if isinstance(f, ir.FIff) and not pol:
+        return [
+            (ir.FAnd((f.left, ir.FNot(f.right))), True),
+            (ir.FAnd((ir.FNot(f.left), f.right)), True),
+        ]
+    return [(f, pol)]
+
+
+def _cost_class(f: ir.Formula, g: Grounder) -> int:
+    """0: decided while grounding (comparisons, computed atoms); 1: SAT atoms; 2: compound."""
+    if isinstance(f, ir.FCmp):
+        return 0
+    if isinstance(f, ir.FAtom):
+        if f.pred in g._computed or f.pred in CLIP_PREDICATES:
+            return 0
+        return 1
+    if isinstance(f, ir.FNot):
+        return _cost_class(f.operand, g)
+    return 2
+
+
+def _cheap_first(parts, g: Grounder):
+    return sorted(parts, key=lambda gp: _cost_class(gp[0], g))
+
+
+def _compile_junction(fns: list[FormFn], conjunctive: bool) -> FormFn:
+    if conjunctive:
+
+        def conj(env: Env) -> GF:
+            out = []
+            for fn in fns:
+                v = fn(env)
+                if v is False:
+                    return False
+                if v is not True:
+                    out.append(v)
+            return mk_and(out)
+
+        return conj
+
+    def disj(env: Env) -> GF:
+        out = []
+        for fn in fns:
+            v = fn(env)
+            if v is True:
+                return True
+            if v is not False:
+                out.append(v)
+        return mk_or(out)
+
+    return disj
+
+
+def _binding_order(variables, infos, dom: Domain) -> list[tuple[str, str]]:
+    """Bind first the variables of the parts that decide instances while grounding."""
+    remaining = dict(variables)
+    order: list[tuple[str, str]] = []
+
+    def size(name: str) -> int:
+        try:
+            return len(dom.domain(remaining[name]))
+        except DecSemanticError:
+            return 1 << 30
+
+    ranked = sorted(infos, key=lambda info: (info[2], len(info[1])))
+    for _, fv, cls in ranked:
+        if cls > 0:
+            break
+        for name in sorted((n for n in fv if n in remaining), key=size):
+            order.append((name, remaining.pop(name)))
+    for name in sorted(remaining, key=size):
+        order.append((name, remaining[name]))
+    return order
+
+
+class _QuantLoop:
+    """Enumerates the instances of one quantifier, pruning on deciding parts."""
+
+    def __init__(self, dom: Domain, order, infos, universal: bool) -> None:
+        self.dom = dom
+        self.names = [n for n, _ in order]
+        self.sorts = [s for _, s in order]
+        self.universal = universal
+        # Parts become evaluable at the depth where their last variable is bound.
+        depth_of = {n: i for i, n in enumerate(self.names)}
+        levels: list[list[FormFn]] = [[] for _ in range(len(order) + 1)]
+        for fn, fv, _ in infos:
+            d = max((depth_of[n] + 1 for n in fv), default=0)
+            levels[d].append(fn)
+        self.levels = levels
+        self.domains: list[tuple] | None = None
+        self.sink: Callable[[GF], None] | None = None
+
+    def run(self, env: Env, sink: Callable[[GF], None] | None = None) -> GF:
+        """The conjunction (disjunction) of all instances; with a sink, each universal
+        instance is handed to it instead and the result is True."""
+        if self.domains is None:
+            self.domains = [self.dom.domain(s) for s in self.sorts]
+        env = dict(env)
+        neutral = self.universal
+        try:
+            acc = self._eval_level(0, env, [])
+        except Out:
+            return neutral
+        if acc is None:
+            return neutral
+        results: list[GF] = []
+        self.sink = sink
+        if self._search(0, env, acc, results) is (not neutral):
+            return not neutral
+        if sink is not None:
+            return True
+        return mk_and(results) if self.universal else mk_or(results)
+
+    def _eval_level(self, depth: int, env: Env, acc: list[GF]) -> list[GF] | None:
+        """Evaluate the parts of a level; None means the instance is decided neutral."""
+        fns = self.levels[depth]
+        if not fns:
+            return acc
+        out = list(acc)
+        if self.universal:
+            for fn in fns:
+                v = fn(env)
+                if v is True:
+                    return None
+                if v is not False:
+                    out.append(v)
+        else:
+            for fn in fns:
+                v = fn(env)
+                if v is False:
+                    return None
+                if v is not True:
+                    out.append(v)
+        return out
+
+    def _search(self, depth: int, env: Env, acc: list[GF], results: list[GF]) -> GF | None:
+        """Fill results with the instance values; return the decisive value if reached."""
+        if depth == len(self.names):
+            inst = mk_or(acc) if self.universal else mk_and(acc)
+            if self.universal:
+                if self.sink is not None:
+                    if inst is not True:
+                        self.sink(inst)
+                    return None
+                if inst is False:
+                    return False
+                if inst is not True:
+                    results.append(inst)
+            else:
+                if inst is True:
+                    return True
+                if inst is not False:
+                    results.append(inst)
+            return None
+        name = self.names[depth]
+        assert self.domains is not None
+        for value in self.domains[depth]:
+            env[name] = value
+            try:
+                nxt = self._eval_level(depth + 1, env, acc)
+            except Out:
+                continue
+            if nxt is None:
+                continue
+            r = self._search(depth + 1, env, nxt, results)
+            if r is not None:
+                return r
+        return None

@@ -1,0 +1,188 @@
+"""Typed, resolved formulas: what the grounder instantiates.
+
+The checker turns syntax-tree formulas into these nodes once every name is
+known to be a constant, a constructor of a reified sort (fluent, event, ...),
+a function or a predicate, and every variable is bound with its sort.
+
+Ground values are plain Python data: a constant is its name (`str`), an integer
+is an `int`, and a reified term such as `Awake(James)` is a tuple
+`("Awake", "James")` (a 0-ary fluent `Alive()` is `("Alive",)`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from seecer.dec.syntax import NO_SPAN, Span
+
+Value = str | int | tuple
+
+
+@dataclass(frozen=True, slots=True)
+class TVar:
+    name: str
+    sort: str
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True, slots=True)
+class TConst:
+    value: Value
+    sort: str
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True, slots=True)
+class TCtor:
+    """A reified term `F(args)`: its value is the tuple (F, *arg values)."""
+
+    name: str
+    args: tuple[Term, ...]
+    sort: str
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True, slots=True)
+class TFunc:
+    """A function application, evaluated from the function's table."""
+
+    name: str
+    args: tuple[Term, ...]
+    sort: str
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True, slots=True)
+class TArith:
+    op: str
+    left: Term
+    right: Term
+    sort: str = "integer"
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True, slots=True)
+class TNeg:
+    operand: Term
+    sort: str = "integer"
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+Term = TVar | TConst | TCtor | TFunc | TArith | TNeg
+
+
+@dataclass(frozen=True, slots=True)
+class FAtom:
+    pred: str
+    args: tuple[Term, ...]
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True, slots=True)
+class FCmp:
+    op: str
+    left: Term
+    right: Term
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True, slots=True)
+class FNot:
+    operand: Formula
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True, slots=True)
+class FAnd:
+    parts: tuple[Formula, ...]
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True, slots=True)
+class FOr:
+    parts: tuple[Formula, ...]
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True, slots=True)
+class FImp:
+    left: Formula
+    right: Formula
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True, slots=True)
+class FIff:
+    left: Formula
+    right: Formula
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True, slots=True)
+class FQuant:
+    """kind "forall" or "exists"; variables as (name, sort) pairs."""
+
+    kind: str
+    variables: tuple[tuple[str, str], ...]
+    body: Formula
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True, slots=True)
+class FBool:
+    value: bool
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+Formula = FAtom | FCmp | FNot | FAnd | FOr | FImp | FIff | FQuant | FBool
+
+
+def term_vars(term: Term) -> frozenset[str]:
+    """Names of the variables occurring in a term."""
+    if isinstance(term, TVar):
+        return frozenset((term.name,))
+    if isinstance(term, TConst):
+        return frozenset()
+    if isinstance(term, (TCtor, TFunc)):
+        out: frozenset[str] = frozenset()
+        for a in term.args:
+            out |= term_vars(a)
+        return out
+    if isinstance(term, TArith):
+        return term_vars(term.left) | term_vars(term.right)
+    return term_vars(term.operand)
+
+
+def free_vars(f: Formula) -> frozenset[str]:
+    """Names of the variables free in a formula."""
+    if isinstance(f, FAtom):
+        out: frozenset[str] = frozenset()
+        for a in f.args:
+            out |= term_vars(a)
+        return out
+    if isinstance(f, FCmp):
+        return term_vars(f.left) | term_vars(f.right)
+    if isinstance(f, FNot):
+        return free_vars(f.operand)
+    if isinstance(f, (FAnd, FOr)):
+        out = frozenset()
+        for p in f.parts:
+            out |= free_vars(p)
+        return out
+    if isinstance(f, (FImp, FIff)):
+        return free_vars(f.left) | free_vars(f.right)
+    if isinstance(f, FQuant):
+        return free_vars(f.body) - {n for n, _ in f.variables}
+    return frozenset()
+
+
+def format_value(v: Value) -> str:
+    """Render a ground value the way the DEC reasoner prints it: `Awake(James)`, `3`."""
+    if isinstance(v, tuple):
+        return f"{v[0]}({', '.join(format_value(a) for a in v[1:])})"
+    return str(v)
+
+
+def format_atom(pred: str, args: tuple) -> str:
+    """Render a ground atom: `HoldsAt(Awake(James), 1)`."""
+    return f"{pred}({', '.join(format_value(a) for a in args)})"
