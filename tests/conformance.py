@@ -90,7 +90,6 @@ def check(exp: Expected) -> tuple[bool, str, float, int, int]:
                 result.models[0],
                 dom.option_on("timediff"),
                 dom.option_on("showpred"),
-                time_args(dom),
             )
             mine = lines[: lines.index("P")] if "P" in lines else lines
             if mine != body:
@@ -111,15 +110,6 @@ def check(exp: Expected) -> tuple[bool, str, float, int, int]:
             if wrong:
                 return False, f"P atoms differ: {wrong[:5]}", seconds, nvars, nclauses
     return True, f"{got} models", seconds, nvars, nclauses
-
-
-def time_args(dom) -> dict[str, int]:
-    """Predicates with a last argument of sort time (listed per timepoint when timediff off)."""
-    out = {}
-    for name, sym in dom.symbols.items():
-        if sym.kind == "predicate" and sym.arg_sorts and sym.arg_sorts[-1] == "time":
-            out[name] = len(sym.arg_sorts) - 1
-    return out
 
 
 def main(argv: list[str]) -> int:

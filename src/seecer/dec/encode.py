@@ -46,11 +46,31 @@ class Encoding:
         return self.pool.top
 
     def shown_vars(self) -> list[int]:
-        """Atom variables that occur in some clause (the model projection)."""
+        """The model projection: atoms occurring in some clause, and the whole state.
+
+        Every HoldsAt and ReleasedAt of every fluent at every timepoint, and every
+        Happens before the last timepoint, is part of a model even when no clause
+        mentions it (it is then free), as in the DEC reasoner.
+        """
         used: set[int] = set()
         for c in self.cnf.clauses:
             for lit in c:
                 used.add(abs(lit))
+        if "HoldsAt" in self.domain.symbols and "Happens" in self.domain.symbols:
+            g = self.grounder
+            fixed = g.fixed
+            var = self.pool.var
+            for f in self.domain.domain("fluent"):
+                for t in range(g.tmin, g.tmax + 1):
+                    for pred in ("HoldsAt", "ReleasedAt"):
+                        key = (pred, (f, t))
+                        if key not in fixed:
+                            used.add(var(key))
+            for e in self.domain.domain("event"):
+                for t in range(g.tmin, g.tmax):
+                    key = ("Happens", (e, t))
+                    if key not in fixed:
+                        used.add(var(key))
         keys = self.pool.keys
         return sorted(v for v in used if keys[v] is not None)
 
@@ -78,6 +98,33 @@ def _definitional(f: ir.Formula) -> tuple[list[tuple[str, str]], ir.Formula, lis
     if all(isinstance(h, ir.FAtom) for h in heads):
         return variables, cond, heads  # type: ignore[return-value]
     return variables, cond, []
+
+
+def _clausal_heads(f: ir.Formula, pred: str) -> list[tuple[list, ir.FAtom, ir.Formula]]:
+    """Definitions of `pred` read off a clause-like sentence.
+
+    The sentence (under its universal quantifiers) is split into disjuncts; each
+    positive `pred` atom among them is a head whose body is the conjunction of
+    the negations of the other disjuncts: `A -> P(x)` defines P(x) by A, and
+    `A -> P(x) | P(y)` defines P(x) by `A & !P(y)` (and symmetrically), as the
+    DEC reasoner's completion does. As the DEC reasoner does too, a universally
+    quantified atom with no condition (`[t] P(C,t).`) is a constraint only.
+    """
+    from seecer.dec.ground import _disjuncts
+
+    variables, body = _strip_forall(f)
+    if isinstance(body, ir.FAtom) and variables:
+        return []
+    parts = _disjuncts(body, True)
+    out = []
+    for i, (g, pol) in enumerate(parts):
+        if pol and isinstance(g, ir.FAtom) and g.pred == pred:
+            rest = [ir.FNot(h) if p else h for j, (h, p) in enumerate(parts) if j != i]
+            cond: ir.Formula = ir.FAnd(tuple(rest)) if len(rest) > 1 else (
+                rest[0] if rest else ir.FBool(True)
+            )
+            out.append((variables, g, cond))
+    return out
 
 
 def _mentions(f: ir.Formula, preds: set[str]) -> bool:
@@ -154,12 +201,11 @@ class Encoder:
                     "or negatively",
                     s.span,
                 )
-            for h in heads:
-                labels = completions.get(h.pred)
-                if labels is not None and (None in labels or s.label in labels):
-                    self.g.add_definition(
-                        Definition(h.pred, h.args, cond, tuple(variables), index)
-                    )
+            for pred, labels in completions.items():
+                if None not in labels and s.label not in labels:
+                    continue
+                for hvars, h, hcond in _clausal_heads(s.formula, pred):
+                    self.g.add_definition(Definition(pred, h.args, hcond, tuple(hvars), index))
                     index += 1
             constraints.append(s)
         return constraints
@@ -182,6 +228,10 @@ class Encoder:
         """P(x) -> OR(definitions of P matching x), for every completed predicate P."""
         g = self.g
         for pred in sorted(g.completed):
+            if not g.definitions.get(pred) and self._unlabelled_only(pred):
+                # Like the DEC reasoner: an unlabelled `completion P` when no sentence
+                # defines P is a no-op (a labelled one makes P false everywhere).
+                continue
             for args in self._atoms_of(pred):
                 if pred == "Happens" and args[1] == g.tmax:
                     g.fixed[(pred, args)] = False
@@ -195,6 +245,9 @@ class Encoder:
                     g.fixed[key] = True
                     continue
                 self.cnf.add(mk_or([-self.pool.var(key), body]))
+
+    def _unlabelled_only(self, pred: str) -> bool:
+        return all(c.label is None for c in self.dom.completions if c.pred == pred)
 
     # ------------------------------------------------------------ DEC axioms
 
@@ -321,8 +374,6 @@ def _mentions_positively_effect(f: ir.Formula, pol: bool = True) -> bool:
         return _mentions_positively_effect(f.left, not pol) or _mentions_positively_effect(
             f.right, pol
         )
-    if isinstance(f, ir.FIff):
-        return _mentions(f.left, preds) or _mentions(f.right, preds)
     if isinstance(f, ir.FQuant):
         return _mentions_positively_effect(f.body, pol)
     return False

@@ -52,19 +52,25 @@ class DecModel:
         }
 
 
-def _time_index(key: tuple, tmin: int, tmax: int, time_args: dict[str, int]) -> int | None:
-    pos = time_args.get(key[0])
-    if pos is None:
+def _time_index(key: tuple, tmin: int, tmax: int) -> int | None:
+    """The timepoint an atom is listed under when timediff is off.
+
+    Like the DEC reasoner: an atom whose last argument is an integer within the
+    time range goes under that timepoint (whatever the argument's sort).
+    """
+    args = key[1]
+    if not args:
         return None
-    t = key[1][pos]
-    return t if isinstance(t, int) and tmin <= t <= tmax else None
+    t = args[-1]
+    if isinstance(t, int) and not isinstance(t, bool) and tmin <= t <= tmax:
+        return t
+    return None
 
 
 def listing_lines(
     model: DecModel,
     timediff: bool = True,
     showpred: bool = True,
-    time_args: dict[str, int] | None = None,
 ) -> list[str]:
     """The lines of one model as the DEC reasoner prints them (after `model k:`)."""
     lines: list[str] = []
@@ -89,16 +95,22 @@ def listing_lines(
             lines.extend(f"{a}." for a in pos)
             lines.extend(f"!{a}." for a in negs)
         return lines
-    time_args = time_args or {"HoldsAt": 1, "Happens": 1, "ReleasedAt": 1}
     per_time: dict[int, list[str]] = {t: [] for t in range(tmin, tmax + 1)}
+    happened: dict[int, list[str]] = {t: [] for t in range(tmin, tmax + 1)}
     untimed: list[str] = []
     for k, v in model.values.items():
         text = ("" if v else "!") + format_atom(k[0], k[1]) + "."
-        t = _time_index(k, tmin, tmax, time_args)
-        (per_time[t] if t is not None else untimed).append(text)
+        t = _time_index(k, tmin, tmax)
+        if t is None:
+            untimed.append(text)
+        elif v and k[0] == "Happens":
+            happened[t].append(text)
+        else:
+            per_time[t].append(text)
     for t in range(tmin, tmax + 1):
         lines.append(str(t))
         lines.extend(sorted(per_time[t]))
+        lines.extend(sorted(happened[t]))
     if showpred:
         lines.append("P")
         lines.extend(sorted(untimed))

@@ -24,11 +24,31 @@ def load_domain(path: str, include_dirs: Sequence[str] = ()) -> Domain:
         isinstance(s, OptionDecl) and s.name == "trajectory" and s.value.lower() == "on"
         for s in statements
     )
-    if trajectory and not any(f.endswith("ECTraj.e") for f in files):
+    if (trajectory or _uses_trajectories(statements)) and not any(
+        f.endswith("ECTraj.e") for f in files
+    ):
         traj = FOUNDATIONS_DIR / "ECTraj.e"
         statements.extend(parse_file(traj).statements)
         files.append(str(traj))
     return Domain.from_statements(statements, files)
+
+
+def _uses_trajectories(statements) -> bool:
+    """Does some sentence mention Trajectory or AntiTrajectory (then ECTraj applies)?"""
+    from seecer.dec import syntax as st
+
+    def walk(f) -> bool:
+        if isinstance(f, st.Atom):
+            return f.pred in ("Trajectory", "AntiTrajectory")
+        if isinstance(f, st.Not):
+            return walk(f.operand)
+        if isinstance(f, st.Binary):
+            return walk(f.left) or walk(f.right)
+        if isinstance(f, st.Quant):
+            return walk(f.body)
+        return False
+
+    return any(isinstance(s, st.FormulaStmt) and walk(s.formula) for s in statements)
 
 
 @dataclass

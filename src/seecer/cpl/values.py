@@ -1,0 +1,153 @@
+"""Runtime values of the concrete interpreter and their plain-data form.
+
+NIL is `None`, T is `True`, numbers are `int` / `Fraction`, lists are non-empty tuples
+(the empty list is NIL), keywords and quoted symbols are `Keyword` / `Symbol`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from fractions import Fraction
+from typing import Any
+
+from seecer.cpl.forms import Keyword, Symbol
+
+#: condition type -> parent type (CL and CPL); unknown types count as plan failures
+CONDITION_PARENTS: dict[str, str] = {
+    "SERIOUS-CONDITION": "CONDITION",
+    "ERROR": "SERIOUS-CONDITION",
+    "TYPE-ERROR": "ERROR",
+    "CASE-FAILURE": "TYPE-ERROR",
+    "PLAN-FAILURE": "SERIOUS-CONDITION",
+    "SIMPLE-PLAN-FAILURE": "PLAN-FAILURE",
+    "COMPOSITE-FAILURE": "PLAN-FAILURE",
+}
+
+
+def condition_isa(ctype: str, ancestor: str) -> bool:
+    """Whether a condition of type `ctype` is handled by a clause for `ancestor`."""
+    seen = set()
+    current: str | None = ctype
+    while current is not None and current not in seen:
+        if current == ancestor:
+            return True
+        seen.add(current)
+        if current == "CONDITION":
+            return False
+        current = CONDITION_PARENTS.get(current, "PLAN-FAILURE")
+    return False
+
+
+@dataclass(frozen=True)
+class Vec3:
+    """A cl-transforms 3d-vector."""
+
+    x: Any
+    y: Any
+    z: Any
+
+
+@dataclass(frozen=True)
+class Quaternion:
+    """A cl-transforms quaternion."""
+
+    x: Any
+    y: Any
+    z: Any
+    w: Any
+
+
+IDENTITY_ROTATION = Quaternion(0, 0, 0, 1)
+
+
+@dataclass(frozen=True)
+class Pose:
+    """A pose; `frame` and `stamp` are set for pose-stamped."""
+
+    origin: Vec3
+    orientation: Quaternion = IDENTITY_ROTATION
+    frame: str | None = None
+    stamp: Any = None
+
+
+@dataclass(frozen=True)
+class DesignatorValue:
+    """A designator at run time: kind and (key name, value) properties in order."""
+
+    kind: str
+    props: tuple[tuple[str, Any], ...]
+
+    def get(self, key: str) -> Any:
+        """The value of the first property `key` (upper-case name), or None."""
+        for name, value in self.props:
+            if name == key:
+                return value
+        return None
+
+    def to_plain(self) -> dict[str, Any]:
+        """`{"kind": "action", "type": ":GOING", "target": {...}}`: keys in lower case."""
+        out: dict[str, Any] = {"kind": self.kind}
+        for name, value in self.props:
+            out.setdefault(name.lower(), to_plain(value))
+        return out
+
+
+@dataclass(frozen=True)
+class Failure:
+    """A signalled condition: its type, message and the extra arguments of `fail`."""
+
+    type: str
+    message: str = ""
+    args: tuple[Any, ...] = ()
+    children: tuple[Failure, ...] = field(default=())
+
+
+def to_plain(value: Any) -> Any:
+    """Plain data for traces: keywords as ":NAME", symbols as "'NAME", designators as dicts."""
+    if isinstance(value, Keyword):
+        return f":{value.name}"
+    if isinstance(value, Symbol):
+        return f"'{value.name}"
+    if isinstance(value, DesignatorValue):
+        return value.to_plain()
+    if isinstance(value, tuple):
+        return tuple(to_plain(v) for v in value)
+    return value
+
+
+def from_plain(value: Any) -> Any:
+    """The inverse of `to_plain` for values a `World` returns."""
+    if isinstance(value, dict) and "kind" in value:
+        props = tuple((k.upper(), from_plain(v)) for k, v in value.items() if k != "kind")
+        return DesignatorValue(value["kind"], props)
+    if isinstance(value, str) and value.startswith(":") and len(value) > 1:
+        return Keyword(value[1:].upper())
+    if isinstance(value, list | tuple):
+        return tuple(from_plain(v) for v in value) or None
+    if isinstance(value, float):
+        return Fraction(repr(value))
+    return value
+
+
+def lisp_text(value: Any, escape: bool = True) -> str:
+    """A value printed like Lisp (`~s` when `escape`, else `~a`)."""
+    if value is None:
+        return "NIL"
+    if value is True:
+        return "T"
+    if isinstance(value, Fraction):
+        return str(value.numerator) if value.denominator == 1 else repr(float(value))
+    if isinstance(value, str):
+        return '"' + value.replace('"', '\\"') + '"' if escape else value
+    if isinstance(value, Keyword | Symbol):
+        return str(value)
+    if isinstance(value, tuple):
+        return "(" + " ".join(lisp_text(v, escape) for v in value) + ")"
+    if isinstance(value, DesignatorValue):
+        props = " ".join(f"({k} {lisp_text(v, escape)})" for k, v in value.props)
+        return f"#<{value.kind.upper()}-DESIGNATOR ({props})>"
+    if isinstance(value, Vec3):
+        return f"#<3D-VECTOR ({lisp_text(value.x)} {lisp_text(value.y)} {lisp_text(value.z)})>"
+    if isinstance(value, Failure):
+        return f"#<{value.type} {value.message}>"
+    return str(value)
