@@ -12,7 +12,6 @@ from dataclasses import dataclass
 
 from seecer.cpl import core as c
 from seecer.cpl.builtins import BUILTINS, arity_text
-from seecer.cpl.errors import CplError
 from seecer.cpl.forms import Form, Keyword, Number, SList, String, Symbol, head_name, show
 from seecer.cpl.lowering import error, nargs, seq, slist, symbol
 from seecer.cpl.scope import Scope

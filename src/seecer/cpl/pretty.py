@@ -48,7 +48,7 @@ def pretty(e: c.Expr | c.Handler) -> str:
         case c.FunctionRef(name=n):
             return f"#'{n}"
         case c.Call(fn=f, args=args):
-            head = f if isinstance(f, str) else f"(funcall {p(f)})"
+            head = f if isinstance(f, str) else f"funcall {p(f)}"
             return "(" + head + "".join(" " + p(a) for a in args) + ")"
         case c.Block(name=n, body=b):
             return f"(block {n or 'NIL'} {p(b)})"

@@ -149,6 +149,8 @@ def _cond(ex: Expander, form: SList, scope: Scope) -> c.Expr:
             tmp = ex.fresh("COND")
             ref = c.VarRef(tmp, clause.span)
             result = c.Let(((tmp, test),), c.If(ref, ref, result, clause.span), clause.span)
+        elif isinstance(test, c.Const) and test.value is True:
+            result = _body(ex, items[1:], scope, clause)
         else:
             result = c.If(test, _body(ex, items[1:], scope, clause), result, clause.span)
     return result

@@ -48,9 +48,10 @@ class Encoding:
     def shown_vars(self) -> list[int]:
         """The model projection: atoms occurring in some clause, and the whole state.
 
-        Every HoldsAt and ReleasedAt of every fluent at every timepoint, and every
-        Happens before the last timepoint, is part of a model even when no clause
-        mentions it (it is then free), as in the DEC reasoner.
+        Every HoldsAt and ReleasedAt of every inertial fluent at every timepoint is
+        part of a model even when no clause mentions it (it is then free), as in the
+        DEC reasoner; a noninertial fluent or an event occurrence that no clause
+        mentions is not (the DEC reasoner lists it as false).
         """
         used: set[int] = set()
         for c in self.cnf.clauses:
@@ -61,16 +62,13 @@ class Encoding:
             fixed = g.fixed
             var = self.pool.var
             for f in self.domain.domain("fluent"):
+                if f[0] in self.domain.noninertial:
+                    continue
                 for t in range(g.tmin, g.tmax + 1):
                     for pred in ("HoldsAt", "ReleasedAt"):
                         key = (pred, (f, t))
                         if key not in fixed:
                             used.add(var(key))
-            for e in self.domain.domain("event"):
-                for t in range(g.tmin, g.tmax):
-                    key = ("Happens", (e, t))
-                    if key not in fixed:
-                        used.add(var(key))
         keys = self.pool.keys
         return sorted(v for v in used if keys[v] is not None)
 
