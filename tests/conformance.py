@@ -43,8 +43,11 @@ def reference_listing(txt: Path) -> tuple[list[str], dict[str, bool]] | None:
     pvals: dict[str, bool] = {}
     in_p = False
     for line in lines[start:]:
-        if line == "---" or ": " in line and ("predicates" in line) or line.startswith(
-            ("encoding ", "solution ", "total ")
+        if (
+            line == "---"
+            or ": " in line
+            and ("predicates" in line)
+            or line.startswith(("encoding ", "solution ", "total "))
         ):
             break
         if line == "P":
@@ -95,7 +98,9 @@ def check(exp: Expected) -> tuple[bool, str, float, int, int]:
             if mine != body:
                 import difflib
 
-                diff = "\n".join(difflib.unified_diff(body, mine, "reference", "seecer", lineterm=""))
+                diff = "\n".join(
+                    difflib.unified_diff(body, mine, "reference", "seecer", lineterm="")
+                )
                 return False, "listing differs:\n" + diff, seconds, nvars, nclauses
             values = {}
             for line in lines[lines.index("P") + 1 :] if "P" in lines else []:
@@ -103,10 +108,13 @@ def check(exp: Expected) -> tuple[bool, str, float, int, int]:
                 values[a.lstrip("!")] = not a.startswith("!")
             for line in mine:
                 a = line.rstrip(".")
-                if "(" in a and a.endswith(")") and not a[0] in "+-":
+                if "(" in a and a.endswith(")") and a[0] not in "+-":
                     values.setdefault(a.lstrip("!"), not a.startswith("!"))
-            wrong = [a for a, v in pvals.items() if values.get(a, None) not in (v,) and not (
-                v is False and a not in values)]
+            wrong = [
+                a
+                for a, v in pvals.items()
+                if values.get(a, None) not in (v,) and not (v is False and a not in values)
+            ]
             if wrong:
                 return False, f"P atoms differ: {wrong[:5]}", seconds, nvars, nclauses
     return True, f"{got} models", seconds, nvars, nclauses

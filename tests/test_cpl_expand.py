@@ -29,7 +29,7 @@ def err(text: str) -> CplError:
 
 
 def test_constants_and_variables() -> None:
-    assert ex("(list 1 0.5 \"s\" :k nil t x)", "x") == '(LIST 1 0.5 "s" :K NIL T X)'
+    assert ex('(list 1 0.5 "s" :k nil t x)', "x") == '(LIST 1 0.5 "s" :K NIL T X)'
 
 
 def test_if_when_unless_cond() -> None:
@@ -60,9 +60,7 @@ def test_case_and_ecase() -> None:
 
 def test_let_is_parallel_let_star_sequential() -> None:
     # the inner A shadows the outer one and is renamed; B's init sees the outer A
-    assert ex("(let ((a 2) (b a)) (list a b))", "a") == (
-        "(let ((#:A.1 2) (B A)) (LIST #:A.1 B))"
-    )
+    assert ex("(let ((a 2) (b a)) (list a b))", "a") == ("(let ((#:A.1 2) (B A)) (LIST #:A.1 B))")
     assert ex("(let* ((a 1) (b a)) b)") == "(let ((A 1) (B A)) B)"
     assert ex("(let (x (y)) x)") == "(let ((X NIL) (Y NIL)) X)"
 
@@ -151,8 +149,10 @@ def test_block_return_from() -> None:
 
 
 def test_designators_keywords_variables_nested() -> None:
-    text = "(exe:perform (desig:an action (type going) (arm ?arm) (speed 0.5) " \
-           "(target (desig:a location (pose (make-identity-pose))))))"
+    text = (
+        "(exe:perform (desig:an action (type going) (arm ?arm) (speed 0.5) "
+        "(target (desig:a location (pose (make-identity-pose))))))"
+    )
     assert ex(text, "?arm") == (
         "(perform (a action (:TYPE :GOING) (:ARM ?ARM) (:SPEED 0.5) "
         "(:TARGET (a location (:POSE (MAKE-IDENTITY-POSE))))))"
@@ -199,7 +199,8 @@ def test_program_definitions() -> None:
     assert f.params == c.Params(("A",), (("B", c.VarRef("*Y*")),), None)
     assert pretty(f.body) == "(block F A)"
     assert [(g.name, g.kind, pretty(g.init)) for g in p.globals] == [
-        ("*Y*", "defparameter", "0.2"), ("*Z*", "defvar", "NIL")
+        ("*Y*", "defparameter", "0.2"),
+        ("*Z*", "defvar", "NIL"),
     ]
     assert f.span == Span("p.lisp", 5, 12)
 
@@ -208,12 +209,20 @@ def test_program_definitions() -> None:
     ("text", "message", "line", "col"),
     [
         ("(defun f ()\n  (print ?pos))", "unbound variable ?POS", 2, 10),
-        ("(defun f ()\n  (unwind-protect 1 2))", "unknown function or unsupported form "
-         "UNWIND-PROTECT", 2, 3),
+        (
+            "(defun f ()\n  (unwind-protect 1 2))",
+            "unknown function or unsupported form UNWIND-PROTECT",
+            2,
+            3,
+        ),
         ("(defun f () (g 1))", "unknown function or unsupported form G", 1, 13),
         ("(defun f () (car 1 2))", "CAR expects 1 arguments, got 2", 1, 13),
-        ("(defun g (a &optional b) a)\n(defun f () (g))", "G expects 1 to 2 arguments, got 0",
-         2, 13),
+        (
+            "(defun g (a &optional b) a)\n(defun f () (g))",
+            "G expects 1 to 2 arguments, got 0",
+            2,
+            13,
+        ),
         ("(defun f () (return 1))", "RETURN outside a loop", 1, 13),
         ("(defun f () (retry))", "RETRY outside", 1, 13),
         ("(defun f (l) (setf (nth 0 l) 1))", "only variables can be assigned", 1, 20),

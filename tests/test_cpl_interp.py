@@ -74,16 +74,38 @@ def test_shopping_plan_performs_and_result() -> None:
         {"kind": "motion", "type": ":DETECTING", "object": {"kind": "object", "type": ":HEITMANN"}},
         {"kind": "motion", "type": ":DETECTING", "object": {"kind": "object", "type": ":DOVE"}},
         # pushed, so the list comes back reversed: dove first
-        {"kind": "action", "type": ":PICKING-UP", "arm": ":RIGHT", "grasp": ":LEFT-SIDE",
-         "object": dove},
-        {"kind": "action", "type": ":PLACING", "arm": ":RIGHT",
-         "target": {"kind": "location",
-                    "pose": Vec3(Fraction(-31, 10), Fraction(1, 5), Fraction(3, 4))}},
-        {"kind": "action", "type": ":PICKING-UP", "arm": ":LEFT", "grasp": ":LEFT-SIDE",
-         "object": heit},
-        {"kind": "action", "type": ":PLACING", "arm": ":LEFT",
-         "target": {"kind": "location",
-                    "pose": Vec3(Fraction(-31, 10), Fraction(7, 20), Fraction(3, 4))}},
+        {
+            "kind": "action",
+            "type": ":PICKING-UP",
+            "arm": ":RIGHT",
+            "grasp": ":LEFT-SIDE",
+            "object": dove,
+        },
+        {
+            "kind": "action",
+            "type": ":PLACING",
+            "arm": ":RIGHT",
+            "target": {
+                "kind": "location",
+                "pose": Vec3(Fraction(-31, 10), Fraction(1, 5), Fraction(3, 4)),
+            },
+        },
+        {
+            "kind": "action",
+            "type": ":PICKING-UP",
+            "arm": ":LEFT",
+            "grasp": ":LEFT-SIDE",
+            "object": heit,
+        },
+        {
+            "kind": "action",
+            "type": ":PLACING",
+            "arm": ":LEFT",
+            "target": {
+                "kind": "location",
+                "pose": Vec3(Fraction(-31, 10), Fraction(7, 20), Fraction(3, 4)),
+            },
+        },
     ]
     assert world.calls == trace.designators
     assert [p.step for p in trace.performs] == [0, 1, 2, 3, 4, 5, 6]
@@ -159,7 +181,11 @@ def test_par_children_share_steps() -> None:
     )
     trace = run(p, "f", [], Shelf({}))
     assert [(p.designator["type"], p.step) for p in trace.performs] == [
-        (":A", 0), (":B", 1), (":C", 2), (":D", 1), (":E", 3)
+        (":A", 0),
+        (":B", 1),
+        (":C", 2),
+        (":D", 1),
+        (":E", 3),
     ]
 
 
@@ -196,8 +222,24 @@ def test_surface_forms_evaluate_like_lisp() -> None:
     )
     result = run(p, "f", [Keyword("A")], Shelf({})).result
     assert result == (
-        2, Keyword("A"), None, 2, Keyword("IS-A"), (1, 4, 9), (11, 22), (3, 4), 6, (2,), 3, 7,
-        4, (1, Keyword("A"), 2, 3), 3, Fraction(1, 2), Fraction(3, 10), ':X-"y"',
+        2,
+        Keyword("A"),
+        None,
+        2,
+        Keyword("IS-A"),
+        (1, 4, 9),
+        (11, 22),
+        (3, 4),
+        6,
+        (2,),
+        3,
+        7,
+        4,
+        (1, Keyword("A"), 2, 3),
+        3,
+        Fraction(1, 2),
+        Fraction(3, 10),
+        ':X-"y"',
     )
 
 

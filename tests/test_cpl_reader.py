@@ -54,7 +54,15 @@ def test_comments_line_and_nested_block() -> None:
 def test_numbers_exact() -> None:
     items = one("(1 -3 0.8 -0.35 1e3 1/2 +7 1. 2.5d0)").items
     assert [i.value for i in items] == [
-        1, -3, Fraction(4, 5), Fraction(-7, 20), 1000, Fraction(1, 2), 7, 1, Fraction(5, 2)
+        1,
+        -3,
+        Fraction(4, 5),
+        Fraction(-7, 20),
+        1000,
+        Fraction(1, 2),
+        7,
+        1,
+        Fraction(5, 2),
     ]
     assert all(isinstance(i, Number) for i in items)
     assert items[3].text == "-0.35"
@@ -63,7 +71,11 @@ def test_numbers_exact() -> None:
 
 def test_symbols_that_look_numeric() -> None:
     assert one("(1+ 1- + - ...)").items == (
-        Symbol("1+"), Symbol("1-"), Symbol("+"), Symbol("-"), Symbol("...")
+        Symbol("1+"),
+        Symbol("1-"),
+        Symbol("+"),
+        Symbol("-"),
+        Symbol("..."),
     )
 
 
@@ -87,7 +99,7 @@ def test_quote_backquote_unquote_function() -> None:
     [
         ("(a (b c)\n  (d e)", "'(' is never closed", 1, 1),
         ("(a b))", "unexpected ')'", 1, 6),
-        ("(a\n  \"abc)", "unterminated string", 2, 3),
+        ('(a\n  "abc)', "unterminated string", 2, 3),
         ("x\n #| a #| b |# ", "unterminated block comment", 2, 2),
         ("(a . b)", "dotted pairs", 1, 4),
         ("(#\\a)", "unsupported reader syntax", 1, 2),

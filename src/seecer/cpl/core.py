@@ -13,12 +13,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from fractions import Fraction
-from typing import Union
 
 from seecer.cpl.forms import Keyword, Symbol
 from seecer.dec.syntax import NO_SPAN, Span
 
-Value = Union[int, Fraction, str, bool, None, Keyword, Symbol, tuple]
+Value = int | Fraction | str | bool | None | Keyword | Symbol | tuple
 
 DESIGNATOR_KINDS = ("action", "motion", "location", "object")
 
@@ -251,30 +250,30 @@ class Print:
     span: Span = field(default=NO_SPAN, compare=False)
 
 
-Expr = Union[
-    Const,
-    VarRef,
-    SetVar,
-    If,
-    Seq,
-    Let,
-    Lambda,
-    FunctionRef,
-    Call,
-    Block,
-    ReturnFrom,
-    Loop,
-    Designator,
-    Perform,
-    Par,
-    SeqPlan,
-    Pursue,
-    TryInOrder,
-    WithFailureHandling,
-    Retry,
-    Fail,
-    Print,
-]
+Expr = (
+    Const
+    | VarRef
+    | SetVar
+    | If
+    | Seq
+    | Let
+    | Lambda
+    | FunctionRef
+    | Call
+    | Block
+    | ReturnFrom
+    | Loop
+    | Designator
+    | Perform
+    | Par
+    | SeqPlan
+    | Pursue
+    | TryInOrder
+    | WithFailureHandling
+    | Retry
+    | Fail
+    | Print
+)
 
 NIL = Const(None)
 

@@ -111,9 +111,10 @@ class Expander:
                 functions[fname] = self._function(form, fname, raw[fname][1])
             elif name in GLOBAL_DEFS:
                 args = form.items[1:]
+                gname = symbol(args[0], "a variable name").name
                 init = self.expr(args[1], Scope()) if len(args) > 1 else c.NIL
                 kind = "defvar" if name == "DEFVAR" else "defparameter"
-                globals_.append(c.GlobalDef(args[0].name, init, kind, form.span))  # type: ignore[union-attr]
+                globals_.append(c.GlobalDef(gname, init, kind, form.span))
         return c.Program(functions, tuple(globals_))
 
     def _declare_function(self, form: SList) -> tuple[str, _RawParams]:
@@ -123,7 +124,7 @@ class Expander:
             raise error(f"function {name.name} is defined twice", name)
         if name.name in BUILTINS or name.name in SPECIALS:
             raise error(f"cannot redefine the builtin {name.name}", name)
-        params = self._lambda_list(args[1])
+        params = self.lambda_list(args[1])
         self.functions[name.name] = params.arity()
         return name.name, params
 
@@ -131,12 +132,13 @@ class Expander:
         body_forms = list(form.items[3:])
         doc = None
         if len(body_forms) > 1 and isinstance(body_forms[0], String):
-            doc = body_forms.pop(0).value  # type: ignore[union-attr]
-        params, scope = self._params(raw, Scope().with_block(name))
+            doc = body_forms[0].value
+            body_forms.pop(0)
+        params, scope = self.params(raw, Scope().with_block(name))
         body = c.Block(name, self.body(body_forms, scope, form), form.span)
         return c.FunctionDef(name, params, body, doc, form.span)
 
-    def _lambda_list(self, form: Form) -> _RawParams:
+    def lambda_list(self, form: Form) -> _RawParams:
         if isinstance(form, Symbol) and form.name == "NIL":
             return _RawParams((), (), None)
         items = slist(form, "a lambda list").items
@@ -146,8 +148,10 @@ class Expander:
         mode = "required"
         for i, item in enumerate(items):
             name = item.name if isinstance(item, Symbol) else None
-            if name in ("&OPTIONAL", "&REST", "&BODY") and mode == "required" or (
-                name in ("&REST", "&BODY") and mode == "optional"
+            if (
+                name in ("&OPTIONAL", "&REST", "&BODY")
+                and mode == "required"
+                or (name in ("&REST", "&BODY") and mode == "optional")
             ):
                 mode = "optional" if name == "&OPTIONAL" else "rest"
                 continue
@@ -175,7 +179,7 @@ class Expander:
             raise error("duplicate parameter name", form)
         return _RawParams(tuple(required), tuple(optional), rest)
 
-    def _params(self, raw: _RawParams, scope: Scope) -> tuple[c.Params, Scope]:
+    def params(self, raw: _RawParams, scope: Scope) -> tuple[c.Params, Scope]:
         """Bind the parameters in order; defaults see the parameters before them."""
         required = []
         for sym in raw.required:

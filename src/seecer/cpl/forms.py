@@ -9,7 +9,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from fractions import Fraction
-from typing import Union
 
 from seecer.dec.syntax import NO_SPAN, Span
 
@@ -62,7 +61,7 @@ class SList:
     span: Span = field(default=NO_SPAN, compare=False)
 
 
-Form = Union[Symbol, Keyword, Number, String, SList]
+Form = Symbol | Keyword | Number | String | SList
 
 QUOTE = "QUOTE"
 QUASIQUOTE = "QUASIQUOTE"

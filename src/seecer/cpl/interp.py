@@ -258,7 +258,12 @@ class Interpreter:
         raise CplError(f"not a function: {lisp_text(fn)}", span)
 
     def _invoke(
-        self, name: str, params: c.Params, body: c.Expr, env: Env, args: list[Any],
+        self,
+        name: str,
+        params: c.Params,
+        body: c.Expr,
+        env: Env,
+        args: list[Any],
         span: Span | None,
     ) -> Any:
         if not params.accepts(len(args)):
@@ -266,7 +271,7 @@ class Interpreter:
         frame = Env(env)
         for pname, value in zip(params.required, args, strict=False):
             frame.vars[pname] = value
-        rest = list(args[len(params.required):])
+        rest = list(args[len(params.required) :])
         for pname, default in params.optional:
             frame.vars[pname] = rest.pop(0) if rest else self.eval(default, frame)
         if params.rest is not None:
@@ -304,8 +309,9 @@ class Interpreter:
                 return self.eval(child, env)
             except CplFailure as f:
                 failures.append(f.failure)
-        raise CplFailure(Failure("COMPOSITE-FAILURE", "all alternatives failed", (),
-                                 tuple(failures)))
+        raise CplFailure(
+            Failure("COMPOSITE-FAILURE", "all alternatives failed", (), tuple(failures))
+        )
 
     def _wfh(self, e: c.WithFailureHandling, env: Env) -> Any:
         token = object()

@@ -24,11 +24,27 @@ if TYPE_CHECKING:
 
 ITERATION = {"FOR", "AS", "WITH", "REPEAT"}
 ACCUMULATE = {
-    "COLLECT": "collect", "COLLECTING": "collect", "APPEND": "append", "APPENDING": "append",
-    "SUM": "sum", "SUMMING": "sum", "COUNT": "count", "COUNTING": "count",
+    "COLLECT": "collect",
+    "COLLECTING": "collect",
+    "APPEND": "append",
+    "APPENDING": "append",
+    "SUM": "sum",
+    "SUMMING": "sum",
+    "COUNT": "count",
+    "COUNTING": "count",
 }
-MAIN = {"DO", "DOING", "WHILE", "UNTIL", "WHEN", "IF", "UNLESS", "RETURN", "INITIALLY",
-        "FINALLY"} | set(ACCUMULATE)
+MAIN = {
+    "DO",
+    "DOING",
+    "WHILE",
+    "UNTIL",
+    "WHEN",
+    "IF",
+    "UNLESS",
+    "RETURN",
+    "INITIALLY",
+    "FINALLY",
+} | set(ACCUMULATE)
 RANGE_WORDS = {"FROM", "UPFROM", "DOWNFROM", "TO", "UPTO", "BELOW", "DOWNTO", "ABOVE", "BY"}
 
 
@@ -118,8 +134,12 @@ class _Parser:
                     st.body.append(clause)
             else:
                 raise error(f"LOOP: unsupported clause {show(item)}", item)
-        loop: c.Expr = c.Loop(and_(st.tests, sp), seq(st.body, sp) if st.body else c.NIL,
-                              seq(st.steps, sp) if st.steps else c.NIL, sp)
+        loop: c.Expr = c.Loop(
+            and_(st.tests, sp),
+            seq(st.body, sp) if st.body else c.NIL,
+            seq(st.steps, sp) if st.steps else c.NIL,
+            sp,
+        )
         if st.end is not None:
             loop = c.Block(st.end, loop, sp)
         result: c.Expr = c.NIL
@@ -183,8 +203,9 @@ class _Parser:
                 self.i += 1
                 then = self.expr()
             step = c.SetVar(name, then, sp)
-            st.steps.append(step if not tests_before else c.If(
-                and_(tests_before, sp), step, c.NIL, sp))
+            st.steps.append(
+                step if not tests_before else c.If(and_(tests_before, sp), step, c.NIL, sp)
+            )
         elif how in RANGE_WORDS:
             self.for_range(var_form, sp)
         else:
@@ -268,8 +289,9 @@ class _Parser:
                 raise error(f"LOOP: unsupported clause after {word}: {show(sub)}", sub)
             clause = self.main_clause(sub_word, sub) or c.NIL
             if self.word() in ("AND", "ELSE"):
-                raise error("LOOP: AND / ELSE in conditional clauses is not supported",
-                            self.peek() or item)
+                raise error(
+                    "LOOP: AND / ELSE in conditional clauses is not supported", self.peek() or item
+                )
             if self.word() == "END":
                 self.i += 1
             if word == "UNLESS":

@@ -30,8 +30,9 @@ def nargs(form: SList, low: int, high: int | None) -> tuple[Form, ...]:
     """The arguments of `form`, checked against `low..high` (None: unbounded)."""
     args = form.items[1:]
     if len(args) < low or (high is not None and len(args) > high):
-        want = f"at least {low}" if high is None else (
-            str(low) if low == high else f"{low} to {high}")
+        want = (
+            f"at least {low}" if high is None else (str(low) if low == high else f"{low} to {high}")
+        )
         raise error(f"{head_name(form)} expects {want} arguments, got {len(args)}", form)
     return args
 

@@ -88,7 +88,7 @@ def _divide(first: Any, *xs: Any) -> Any:
 def _chain(test: Callable[[Any, Any], bool]) -> Callable[..., Any]:
     def compare(*xs: Any) -> Any:
         nums = [_num(x) for x in xs]
-        return truth(all(test(a, b) for a, b in zip(nums, nums[1:])))
+        return truth(all(test(a, b) for a, b in zip(nums, nums[1:], strict=False)))
 
     return compare
 

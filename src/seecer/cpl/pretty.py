@@ -61,8 +61,12 @@ def pretty(e: c.Expr | c.Handler) -> str:
         case c.Perform(designator=d):
             return f"(perform {p(d)})"
         case c.Par() | c.SeqPlan() | c.Pursue() | c.TryInOrder():
-            name = {c.Par: "par", c.SeqPlan: "seq-plan", c.Pursue: "pursue",
-                    c.TryInOrder: "try-in-order"}[type(e)]
+            name = {
+                c.Par: "par",
+                c.SeqPlan: "seq-plan",
+                c.Pursue: "pursue",
+                c.TryInOrder: "try-in-order",
+            }[type(e)]
             return f"({name}" + "".join(" " + p(x) for x in e.children) + ")"
         case c.Handler(condition=t, var=v, body=b):
             return f"({t} ({v or ''}) {p(b)})"

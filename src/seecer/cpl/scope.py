@@ -11,10 +11,14 @@ from types import MappingProxyType
 class Scope:
     """What is visible at a point of the source; every change returns a new scope."""
 
-    vars: Mapping[str, str] = field(default_factory=lambda: MappingProxyType({}))  # source name -> core name
-    blocks: frozenset[str | None] = frozenset()  # source block names (None: `return`)
-    in_handler: bool = False  # `(retry)` allowed
-    counters: Mapping[str, str] = field(default_factory=lambda: MappingProxyType({}))  # retry counter -> core variable
+    #: source name -> core name
+    vars: Mapping[str, str] = field(default_factory=lambda: MappingProxyType({}))
+    #: block names in scope (None: the implicit block that `return` leaves)
+    blocks: frozenset[str | None] = frozenset()
+    #: inside a failure-handler clause, where `(retry)` is allowed
+    in_handler: bool = False
+    #: retry counter -> core variable
+    counters: Mapping[str, str] = field(default_factory=lambda: MappingProxyType({}))
 
     def with_var(self, source: str, core: str) -> Scope:
         """`source` now refers to the core variable `core`."""

@@ -342,8 +342,8 @@ def _incf(ex: Expander, form: SList, scope: Scope) -> c.Expr:
 @special("LAMBDA")
 def _lambda(ex: Expander, form: SList, scope: Scope) -> c.Expr:
     args = nargs(form, 1, None)
-    raw = ex._lambda_list(args[0])
-    params, inner = ex._params(raw, scope)
+    raw = ex.lambda_list(args[0])
+    params, inner = ex.params(raw, scope)
     return c.Lambda(params, _body(ex, args[1:], inner, form), form.span)
 
 
@@ -377,9 +377,7 @@ def _mapcar(ex: Expander, form: SList, scope: Scope) -> c.Expr:
         def apply(cars: tuple[c.Expr, ...]) -> c.Expr:
             return c.Let(tuple(zip(lam_params.required, cars, strict=True)), lam.body, sp)
 
-    elif head_name(fn) == "FUNCTION" and isinstance(fn, SList) and isinstance(
-        fn.items[-1], Symbol
-    ):
+    elif head_name(fn) == "FUNCTION" and isinstance(fn, SList) and isinstance(fn.items[-1], Symbol):
         name = fn.items[-1]
         assert isinstance(name, Symbol)
         ex.check_arity(name, len(lists), form)
@@ -404,7 +402,8 @@ def _mapcar(ex: Expander, form: SList, scope: Scope) -> c.Expr:
     refs = [c.VarRef(t, sp) for t in temps]
     cars = tuple(c.Call("CAR", (r,), sp) for r in refs)
     body = c.SetVar(acc, c.Call("CONS", (apply(cars), c.VarRef(acc, sp)), sp), sp)
-    step = seq([c.SetVar(t, c.Call("CDR", (r,), sp), sp) for t, r in zip(temps, refs)], sp)
+    pairs = zip(temps, refs, strict=True)
+    step = seq([c.SetVar(t, c.Call("CDR", (r,), sp), sp) for t, r in pairs], sp)
     loop = c.Loop(and_(refs, sp), body, step, sp)
     result = c.Call("REVERSE", (c.VarRef(acc, sp),), sp)
     return c.Let(tuple(bindings), c.Seq((loop, result), sp), sp)
@@ -426,8 +425,13 @@ def _dolist(ex: Expander, form: SList, scope: Scope) -> c.Expr:
     var, inner = ex.bind(scope, spec[0])
     inner = inner.with_block(None)
     body = _body(ex, args[1:], inner, form)
-    step = c.Seq((c.SetVar(tmp, c.Call("CDR", (ref,), sp), sp),
-                  c.SetVar(var, c.Call("CAR", (ref,), sp), sp)), sp)
+    step = c.Seq(
+        (
+            c.SetVar(tmp, c.Call("CDR", (ref,), sp), sp),
+            c.SetVar(var, c.Call("CAR", (ref,), sp), sp),
+        ),
+        sp,
+    )
     result = ex.expr(spec[2], inner) if len(spec) == 3 else c.NIL
     bindings = ((tmp, lst), (var, c.Call("CAR", (ref,), sp)))
     loop = c.Loop(ref, body, step, sp)
@@ -620,4 +624,3 @@ def _toplevel_only(ex: Expander, form: SList, scope: Scope) -> c.Expr:
 @special("DECLARE")
 def _declare(ex: Expander, form: SList, scope: Scope) -> c.Expr:
     raise error("DECLARE is only allowed at the start of a body", form)
-

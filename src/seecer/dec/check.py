@@ -176,9 +176,11 @@ class _Checker:
         dom = self.dom
         if dom.is_integer_sort(a) and dom.is_integer_sort(b):
             return True
-        return bool(dom.supersorts(a) & dom.supersorts(b)) or dom.is_subsort(
-            a, b
-        ) or dom.is_subsort(b, a)
+        return (
+            bool(dom.supersorts(a) & dom.supersorts(b))
+            or dom.is_subsort(a, b)
+            or dom.is_subsort(b, a)
+        )
 
     # ------------------------------------------------------------ terms
 
@@ -241,9 +243,7 @@ class _Checker:
             sym = dom.symbols.get(t.name)
             if sym is None:
                 if t.name in dom.constants:
-                    raise DecSemanticError(
-                        f"constant '{t.name}' cannot take arguments", t.span
-                    )
+                    raise DecSemanticError(f"constant '{t.name}' cannot take arguments", t.span)
                 raise DecSemanticError(f"undeclared function or fluent '{t.name}'", t.span)
             return self.application(sym, t.args, scope, t.span)
         if isinstance(t, st.Arith):
@@ -267,13 +267,9 @@ class _Checker:
             return ir.TNeg(inner, "integer", t.span)
         raise DecSemanticError(f"not a term: {t!r}")  # pragma: no cover
 
-    def application(
-        self, sym, args: tuple[st.Term, ...], scope: Scope, span: st.Span
-    ) -> ir.Term:
+    def application(self, sym, args: tuple[st.Term, ...], scope: Scope, span: st.Span) -> ir.Term:
         if sym.kind == "predicate":
-            raise DecSemanticError(
-                f"predicate '{sym.name}' used as a term", span
-            )
+            raise DecSemanticError(f"predicate '{sym.name}' used as a term", span)
         checked = self.args(sym.name, sym.arg_sorts, args, scope, span)
         if sym.kind == "ctor":
             return ir.TCtor(sym.name, checked, sym.sort, span)

@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 from seecer.dec import ir
 from seecer.dec.cnf import GF, CnfBuilder, mk_and, mk_or, neg
 from seecer.dec.domain import Domain, Sentence
-from seecer.dec.ground import EFFECT_PREDICATES, AtomPool, Definition, Grounder, Out
+from seecer.dec.ground import EFFECT_PREDICATES, AtomPool, Definition, Grounder
 from seecer.errors import DecSemanticError
 
 DEC_ORIGIN = -2
@@ -118,8 +118,8 @@ def _clausal_heads(f: ir.Formula, pred: str) -> list[tuple[list, ir.FAtom, ir.Fo
     for i, (g, pol) in enumerate(parts):
         if pol and isinstance(g, ir.FAtom) and g.pred == pred:
             rest = [ir.FNot(h) if p else h for j, (h, p) in enumerate(parts) if j != i]
-            cond: ir.Formula = ir.FAnd(tuple(rest)) if len(rest) > 1 else (
-                rest[0] if rest else ir.FBool(True)
+            cond: ir.Formula = (
+                ir.FAnd(tuple(rest)) if len(rest) > 1 else (rest[0] if rest else ir.FBool(True))
             )
             out.append((variables, g, cond))
     return out
@@ -187,9 +187,7 @@ class Encoder:
                         "an effect axiom's consequent may contain only effect atoms", s.span
                     )
                 for h in effect_heads:
-                    self.g.add_definition(
-                        Definition(h.pred, h.args, cond, tuple(variables), index)
-                    )
+                    self.g.add_definition(Definition(h.pred, h.args, cond, tuple(variables), index))
                     index += 1
                 continue
             if _mentions_positively_effect(s.formula):
@@ -219,8 +217,7 @@ class Encoder:
     def _atoms_of(self, pred: str):
         sym = self.dom.symbols[pred]
         domains = [self.dom.domain(s) for s in sym.arg_sorts]
-        for args in itertools.product(*domains):
-            yield args
+        yield from itertools.product(*domains)
 
     def _complete(self) -> None:
         """P(x) -> OR(definitions of P matching x), for every completed predicate P."""

@@ -257,7 +257,7 @@ class Grounder:
             return False
 
     def clipped(self, pred: str, t1: int, fluent: ir.Value, t2: int) -> GF:
-        """Clipped(t1,f,t2): some event terminates f at t with t1 <= t < t2 (Declipped: initiates)."""
+        """Clipped(t1,f,t2): an event terminates f at t, t1 <= t < t2 (Declipped: initiates)."""
         kind = "Terminates" if pred == "Clipped" else "Initiates"
         return mk_or(self.causes(kind, fluent, t) for t in range(max(t1, self.tmin), t2))
 

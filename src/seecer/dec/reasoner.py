@@ -11,7 +11,7 @@ from seecer.dec.encode import Encoding, encode
 from seecer.dec.loader import FOUNDATIONS_DIR, load_program
 from seecer.dec.model import DecModel
 from seecer.dec.parser import parse_file
-from seecer.dec.solve import enumerate_models, unsat_core
+from seecer.dec.solve import DEFAULT_SOLVER, enumerate_models, unsat_core
 from seecer.dec.syntax import OptionDecl
 
 
@@ -68,15 +68,17 @@ class RunResult:
         return len(self.models)
 
 
-def run(domain: Domain, max_models: int = 10, explain: bool = True) -> RunResult:
+def run(
+    domain: Domain, max_models: int = 10, explain: bool = True, solver: str = DEFAULT_SOLVER
+) -> RunResult:
     """Encode a domain and enumerate up to max_models models (0 = all)."""
     start = _time.perf_counter()
     enc = encode(domain)
     encode_seconds = _time.perf_counter() - start
-    result = enumerate_models(enc, max_models)
+    result = enumerate_models(enc, max_models, solver)
     core: list[int] = []
     if not result.models and explain:
-        core = unsat_core(enc)
+        core = unsat_core(enc, solver)
     return RunResult(
         domain, enc, result.models, result.exhausted, encode_seconds, result.seconds, core
     )

@@ -9,7 +9,6 @@ fluent term is decided later, when the declarations are known.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Union
 
 
 @dataclass(frozen=True)
@@ -81,7 +80,7 @@ class Neg:
     span: Span = field(default=NO_SPAN, compare=False)
 
 
-Term = Union[Var, Name, Int, App, Arith, Neg]
+Term = Var | Name | Int | App | Arith | Neg
 
 
 # ---------------------------------------------------------------- formulas
@@ -140,7 +139,7 @@ class Const:
     span: Span = field(default=NO_SPAN, compare=False)
 
 
-Formula = Union[Atom, Compare, Not, Binary, Quant, Const]
+Formula = Atom | Compare | Not | Binary | Quant | Const
 
 
 # ---------------------------------------------------------------- statements
@@ -241,17 +240,17 @@ class LoadDecl:
     span: Span
 
 
-Statement = Union[
-    SortDecl,
-    SymbolDecl,
-    ConstantDecl,
-    RangeDecl,
-    OptionDecl,
-    CompletionDecl,
-    SymbolListDecl,
-    FormulaStmt,
-    LoadDecl,
-]
+Statement = (
+    SortDecl
+    | SymbolDecl
+    | ConstantDecl
+    | RangeDecl
+    | OptionDecl
+    | CompletionDecl
+    | SymbolListDecl
+    | FormulaStmt
+    | LoadDecl
+)
 
 
 @dataclass(frozen=True)
