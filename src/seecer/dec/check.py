@@ -19,7 +19,7 @@ def check_sentences(dom: Domain, formulas: list[st.FormulaStmt]) -> None:
     for stmt in formulas:
         if _mentions_ignored(stmt.formula, dom.ignore):
             continue
-        checker = _Checker(dom)
+        checker = _Checker(dom, allow_end=stmt.kind == "goal")
         formula = checker.formula(stmt.formula, {})
         sentence = Sentence(formula, stmt.label, stmt.span, stmt.kind, stmt.name, stmt.formula)
         if stmt.kind != "axiom":
@@ -94,9 +94,13 @@ def _record_function_value(dom: Domain, f: ir.Formula) -> bool:
     return False
 
 
+END = "End"
+
+
 class _Checker:
-    def __init__(self, dom: Domain) -> None:
+    def __init__(self, dom: Domain, allow_end: bool = False) -> None:
         self.dom = dom
+        self.allow_end = allow_end
 
     # ------------------------------------------------------------ formulas
 
@@ -233,6 +237,13 @@ class _Checker:
         if isinstance(t, st.Int):
             return ir.TConst(t.value, "integer", t.span)
         if isinstance(t, st.Name):
+            if t.name == END and END not in dom.constants and END not in dom.symbols:
+                if not self.allow_end:
+                    raise DecSemanticError(
+                        "'End' (the last timepoint) may only be used in goal properties",
+                        t.span,
+                    )
+                return ir.TEnd("time", t.span)
             if t.name in dom.constants:
                 return ir.TConst(t.name, dom.constants[t.name], t.span)
             sym = dom.symbols.get(t.name)

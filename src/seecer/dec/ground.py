@@ -276,6 +276,8 @@ class Grounder:
             return self._compile_func(t)
         if isinstance(t, ir.TArith):
             return _compile_arith(t.op, self.compile_term(t.left), self.compile_term(t.right))
+        if isinstance(t, ir.TEnd):
+            return lambda env: self.tmax
         inner = self.compile_term(t.operand)
         return lambda env: -inner(env)
 
@@ -292,7 +294,7 @@ class Grounder:
         return fns
 
     def _needs_check(self, a: ir.Term, sort: str) -> bool:
-        if isinstance(a, (ir.TArith, ir.TNeg, ir.TFunc)):
+        if isinstance(a, (ir.TArith, ir.TNeg, ir.TFunc, ir.TEnd)):
             return True
         if isinstance(a, ir.TConst):
             return not self.dom.in_sort(a.value, sort)

@@ -68,7 +68,15 @@ class TNeg:
     span: Span = field(default=NO_SPAN, compare=False)
 
 
-Term = TVar | TConst | TCtor | TFunc | TArith | TNeg
+@dataclass(frozen=True, slots=True)
+class TEnd:
+    """The reserved constant `End` of goal properties: the last timepoint."""
+
+    sort: str = "time"
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+Term = TVar | TConst | TCtor | TFunc | TArith | TNeg | TEnd
 
 
 @dataclass(frozen=True, slots=True)
@@ -141,7 +149,7 @@ def term_vars(term: Term) -> frozenset[str]:
     """Names of the variables occurring in a term."""
     if isinstance(term, TVar):
         return frozenset((term.name,))
-    if isinstance(term, TConst):
+    if isinstance(term, (TConst, TEnd)):
         return frozenset()
     if isinstance(term, (TCtor, TFunc)):
         out: frozenset[str] = frozenset()
