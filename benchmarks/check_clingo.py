@@ -49,57 +49,55 @@ def _asp_term(t: str) -> str:
 
 
 def parse_dec_output(path: Path, maxtime: int) -> tuple[int, list[frozenset[str]]]:
-    """Parse a DEC reasoner .txt (timediff on) into (reported count, models as holdsAt/happens sets)."""
+    """Parse a DEC reasoner .txt (timediff on) into (reported count, holdsAt/happens models)."""
     text = path.read_text()
     m = re.search(r"^(\d+) models?$", text, re.M)
     reported = int(m.group(1)) if m else 0
     models: list[frozenset[str]] = []
     for block in re.split(r"^---$", text, flags=re.M)[1:]:
-        body = block.split("\nP\n")[0]
-        true: set[str] = set()
-        atoms: set[str] = set()
-        t = None
-        lines = body.splitlines()
-        last_t = -1
-
-        def flush_until(nt: int) -> None:
-            nonlocal last_t
-            for k in range(last_t + 1, nt + 1):
-                for f in true:
-                    atoms.add(f"holdsAt({f},{k})")
-            last_t = nt
-
-        pending: list[tuple[str, str]] = []
-        for ln in lines:
-            ln = ln.strip()
-            if not ln or ln.startswith("model"):
-                continue
-            if ln.isdigit():
-                if t is not None:
-                    for sign, f in pending:
-                        (true.add if sign == "+" else true.discard)(f)
-                    flush_until(t)
-                    pending = []
-                t = int(ln)
-                continue
-            if re.match(r"^(EC|Root|ECTraj|ECCausal|\w+):", ln) or ln.startswith("encoding"):
-                break
-            ln = ln.rstrip(".")
-            if ln.startswith("Happens("):
-                inner = ln[len("Happens("):-1]
-                ev, tp = inner.rsplit(",", 1)
-                atoms.add(f"happens({_asp_term(ev)},{int(tp)})")
-            elif ln[0] in "+-":
-                pending.append((ln[0], _asp_term(ln[1:])))
-            else:
-                pending.append(("+", _asp_term(ln)))
-        if t is not None:
-            for sign, f in pending:
-                (true.add if sign == "+" else true.discard)(f)
-            flush_until(t)
-        flush_until(maxtime)
-        models.append(frozenset(atoms))
+        models.append(frozenset(_parse_model(block.split("\nP\n")[0], maxtime)))
     return reported, models
+
+
+def _parse_model(body: str, maxtime: int) -> set[str]:
+    true: set[str] = set()
+    atoms: set[str] = set()
+    state_at: dict[int, set[str]] = {}
+    t: int | None = None
+    pending: list[tuple[str, str]] = []
+
+    def close(tp: int | None) -> None:
+        if tp is None:
+            return
+        for sign, f in pending:
+            (true.add if sign == "+" else true.discard)(f)
+        pending.clear()
+        state_at[tp] = set(true)
+
+    for ln in body.splitlines():
+        ln = ln.strip()
+        if not ln or ln.startswith("model"):
+            continue
+        if ln.isdigit():
+            close(t)
+            t = int(ln)
+            continue
+        if re.match(r"^\w+:", ln) or ln.startswith("encoding"):
+            break
+        ln = ln.rstrip(".")
+        if ln.startswith("Happens("):
+            ev, tp = ln[len("Happens("):-1].rsplit(",", 1)
+            atoms.add(f"happens({_asp_term(ev)},{int(tp)})")
+        elif ln[0] in "+-":
+            pending.append((ln[0], _asp_term(ln[1:])))
+        else:
+            pending.append(("+", _asp_term(ln)))
+    close(t)
+    cur: set[str] = set()
+    for k in range(maxtime + 1):  # timediff output: unchanged timepoints carry over
+        cur = state_at.get(k, cur)
+        atoms.update(f"holdsAt({f},{k})" for f in cur)
+    return atoms
 
 
 def main(argv: list[str]) -> int:

@@ -227,6 +227,7 @@ class Encoder:
                 # Like the DEC reasoner: an unlabelled `completion P` when no sentence
                 # defines P is a no-op (a labelled one makes P false everywhere).
                 continue
+            candidates: list[tuple] = []
             for args in self._atoms_of(pred):
                 if pred == "Happens" and args[1] == g.tmax:
                     g.fixed[(pred, args)] = False
@@ -236,10 +237,12 @@ class Encoder:
                 if body is False:
                     g.fixed[key] = False
                     continue
+                candidates.append(args)
                 if body is True:
                     g.fixed[key] = True
                     continue
                 self.cnf.add(mk_or([-self.pool.var(key), body]))
+            g.completed_candidates[pred] = candidates
 
     def _unlabelled_only(self, pred: str) -> bool:
         return all(c.label is None for c in self.dom.completions if c.pred == pred)

@@ -14,12 +14,14 @@ occur in drop out, as in the DEC reasoner.
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Callable
 from dataclasses import dataclass
 
 from seecer.dec import ir
 from seecer.dec.cnf import GF, mk_and, mk_or, neg
 from seecer.dec.domain import Domain
+from seecer.dec.instantiate import Out, Part, Planner, QuantLoop
 from seecer.errors import DecSemanticError
 
 Env = dict[str, ir.Value]
@@ -28,10 +30,6 @@ FormFn = Callable[[Env], GF]
 
 EFFECT_PREDICATES = ("Initiates", "Terminates", "Releases", "Trajectory", "AntiTrajectory")
 CLIP_PREDICATES = ("Clipped", "Declipped")
-
-
-class Out(Exception):
-    """Raised when an instance mentions an atom outside its sorts: the instance is dropped."""
 
 
 OUT = Out()
@@ -103,6 +101,9 @@ class Grounder:
         self._computed = set(EFFECT_PREDICATES)
         # Atoms fixed while grounding (never SAT variables), e.g. Happens at the last time.
         self.fixed: dict[tuple, bool] = {}
+        # For predicates whose completion has been applied: the atoms that may be true.
+        self.completed_candidates: dict[str, list[tuple]] = {}
+        self._head_cache: dict[str, list[tuple]] = {}
 
     # ------------------------------------------------------------ definitions
 
@@ -417,7 +418,7 @@ class Grounder:
     def _compile_quant(self, f: ir.FQuant, pol: bool) -> FormFn:
         return self._quant_loop(f, pol).run
 
-    def _quant_loop(self, f: ir.FQuant, pol: bool) -> _QuantLoop:
+    def _quant_loop(self, f: ir.FQuant, pol: bool) -> QuantLoop:
         universal = (f.kind == "forall") == pol
         variables = list(f.variables)
         body = f.body
@@ -425,13 +426,54 @@ class Grounder:
         while isinstance(body, ir.FQuant) and ((body.kind == "forall") == pol) == universal:
             variables.extend(body.variables)
             body = body.body
-        parts = _disjuncts(body, pol) if universal else _conjuncts(body, pol)
+        pieces = _disjuncts(body, pol) if universal else _conjuncts(body, pol)
         qnames = {n for n, _ in variables}
-        infos = []
-        for g, p in parts:
-            infos.append((self.compile(g, p), ir.free_vars(g) & qnames, _cost_class(g, self)))
-        order = _binding_order(variables, infos, self.dom)
-        return _QuantLoop(self.dom, order, infos, universal)
+        parts = [
+            Part(self.compile(g, p), ir.free_vars(g) & qnames, _cost_class(g, self), g, p)
+            for g, p in pieces
+        ]
+        level0, steps = Planner(self).plan(variables, parts, universal)
+        return QuantLoop(self, level0, steps, universal)
+
+    # ------------------------------------------------------------ candidates
+
+    def candidates_of(self, pred: str) -> tuple[object, list[tuple]]:
+        """(version, argument tuples of pred's atoms that may be true)."""
+        if pred in self._computed:
+            cached = self._head_cache.get(pred)
+            if cached is None:
+                cached = self._head_instances(pred)
+                self._head_cache[pred] = cached
+            return 0, cached
+        lst = self.completed_candidates[pred]
+        return len(lst), lst
+
+    def candidate_count(self, pred: str) -> int | None:
+        """How many atoms of pred may be true, or None when any may be."""
+        if pred in self._computed:
+            return len(self.candidates_of(pred)[1])
+        if pred in self.completed_candidates:
+            return len(self.completed_candidates[pred])
+        return None
+
+    def _head_instances(self, pred: str) -> list[tuple]:
+        out: set[tuple] = set()
+        for group in self.definitions.get(pred, {}).values():
+            for d in group:
+                head_vars: frozenset[str] = frozenset()
+                for t in d.head:
+                    head_vars |= ir.term_vars(t)
+                sorts = [(n, s) for n, s in d.variables if n in head_vars]
+                fns = [self.compile_term(t) for t in d.head]
+                domains = [self.dom.domain(s) for _, s in sorts]
+                names = [n for n, _ in sorts]
+                for combo in itertools.product(*domains):
+                    env = dict(zip(names, combo, strict=True))
+                    try:
+                        out.add(tuple(fn(env) for fn in fns))
+                    except Out:
+                        continue
+        return sorted(out, key=repr)
 
     def ground_sentence(self, f: ir.Formula, sink: Callable[[GF], None]) -> None:
         """Hand each top-level instance of a closed formula to sink (dropped ones vanish)."""
@@ -585,119 +627,3 @@ def _compile_junction(fns: list[FormFn], conjunctive: bool) -> FormFn:
     return disj
 
 
-def _binding_order(variables, infos, dom: Domain) -> list[tuple[str, str]]:
-    """Bind first the variables of the parts that decide instances while grounding."""
-    remaining = dict(variables)
-    order: list[tuple[str, str]] = []
-
-    def size(name: str) -> int:
-        try:
-            return len(dom.domain(remaining[name]))
-        except DecSemanticError:
-            return 1 << 30
-
-    ranked = sorted(infos, key=lambda info: (info[2], len(info[1])))
-    for _, fv, cls in ranked:
-        if cls > 0:
-            break
-        for name in sorted((n for n in fv if n in remaining), key=size):
-            order.append((name, remaining.pop(name)))
-    for name in sorted(remaining, key=size):
-        order.append((name, remaining[name]))
-    return order
-
-
-class _QuantLoop:
-    """Enumerates the instances of one quantifier, pruning on deciding parts."""
-
-    def __init__(self, dom: Domain, order, infos, universal: bool) -> None:
-        self.dom = dom
-        self.names = [n for n, _ in order]
-        self.sorts = [s for _, s in order]
-        self.universal = universal
-        # Parts become evaluable at the depth where their last variable is bound.
-        depth_of = {n: i for i, n in enumerate(self.names)}
-        levels: list[list[FormFn]] = [[] for _ in range(len(order) + 1)]
-        for fn, fv, _ in infos:
-            d = max((depth_of[n] + 1 for n in fv), default=0)
-            levels[d].append(fn)
-        self.levels = levels
-        self.domains: list[tuple] | None = None
-        self.sink: Callable[[GF], None] | None = None
-
-    def run(self, env: Env, sink: Callable[[GF], None] | None = None) -> GF:
-        """The conjunction (disjunction) of all instances; with a sink, each universal
-        instance is handed to it instead and the result is True."""
-        if self.domains is None:
-            self.domains = [self.dom.domain(s) for s in self.sorts]
-        env = dict(env)
-        neutral = self.universal
-        try:
-            acc = self._eval_level(0, env, [])
-        except Out:
-            return neutral
-        if acc is None:
-            return neutral
-        results: list[GF] = []
-        self.sink = sink
-        if self._search(0, env, acc, results) is (not neutral):
-            return not neutral
-        if sink is not None:
-            return True
-        return mk_and(results) if self.universal else mk_or(results)
-
-    def _eval_level(self, depth: int, env: Env, acc: list[GF]) -> list[GF] | None:
-        """Evaluate the parts of a level; None means the instance is decided neutral."""
-        fns = self.levels[depth]
-        if not fns:
-            return acc
-        out = list(acc)
-        if self.universal:
-            for fn in fns:
-                v = fn(env)
-                if v is True:
-                    return None
-                if v is not False:
-                    out.append(v)
-        else:
-            for fn in fns:
-                v = fn(env)
-                if v is False:
-                    return None
-                if v is not True:
-                    out.append(v)
-        return out
-
-    def _search(self, depth: int, env: Env, acc: list[GF], results: list[GF]) -> GF | None:
-        """Fill results with the instance values; return the decisive value if reached."""
-        if depth == len(self.names):
-            inst = mk_or(acc) if self.universal else mk_and(acc)
-            if self.universal:
-                if self.sink is not None:
-                    if inst is not True:
-                        self.sink(inst)
-                    return None
-                if inst is False:
-                    return False
-                if inst is not True:
-                    results.append(inst)
-            else:
-                if inst is True:
-                    return True
-                if inst is not False:
-                    results.append(inst)
-            return None
-        name = self.names[depth]
-        assert self.domains is not None
-        for value in self.domains[depth]:
-            env[name] = value
-            try:
-                nxt = self._eval_level(depth + 1, env, acc)
-            except Out:
-                continue
-            if nxt is None:
-                continue
-            r = self._search(depth + 1, env, nxt, results)
-            if r is not None:
-                return r
-        return None

@@ -1,0 +1,341 @@
+"""Plan and run the instantiation of one quantifier: which variable to bind next, and how.
+
+A quantifier's body is split into parts (the disjuncts of a universal, the
+conjuncts of an existential). A part that evaluates to its *deciding* value
+(true in a disjunction, false in a conjunction) settles the instance, so the
+plan binds first the variables that let such parts be evaluated, in three ways:
+
+- solve: an equation `v = e` (or `v = w + e`, ...) whose other side is bound
+  fixes v; no enumeration at all;
+- generate: an atom whose falsity decides the instance (an effect predicate,
+  or a completed predicate such as `Happens`) can only matter for the few
+  argument tuples that may be true; the plan enumerates those tuples instead
+  of the product of the argument sorts (a join on the definitions);
+- enumerate: any other variable runs over its sort, smallest sorts first.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+from seecer.dec import ir
+from seecer.dec.cnf import GF, mk_and, mk_or
+from seecer.dec.domain import Domain
+from seecer.errors import DecSemanticError
+
+Env = dict
+
+
+class Out(Exception):
+    """Raised when an instance mentions an atom outside its sorts: the instance is dropped."""
+
+
+@dataclass
+class Part:
+    fn: Callable[[Env], GF]
+    vars: frozenset[str]
+    cls: int
+    formula: ir.Formula
+    pol: bool
+
+
+@dataclass
+class Step:
+    kind: str  # "enum", "solve", "gen"
+    names: tuple[str, ...]
+    sort: str | None = None
+    value: Callable[[Env], object] | None = None
+    # generator: the atom's predicate, its argument patterns, which positions filter
+    pred: str | None = None
+    patterns: tuple[ir.Term, ...] = ()
+    filters: tuple[tuple[int, Callable[[Env], object]], ...] = ()
+    binders: tuple[int, ...] = ()
+    parts: list[Part] = field(default_factory=list)
+    index: dict | None = None
+    version: object = None
+
+
+class Planner:
+    """Builds the steps of a quantifier loop; the grounder supplies candidates and matching."""
+
+    def __init__(self, grounder) -> None:
+        self.g = grounder
+        self.dom: Domain = grounder.dom
+
+    def plan(
+        self, variables: list[tuple[str, str]], parts: list[Part], universal: bool
+    ) -> tuple[list[Part], list[Step]]:
+        sorts = dict(variables)
+        unbound = set(sorts)
+        steps: list[Step] = []
+        pending = list(parts)
+
+        def size(name: str) -> int:
+            try:
+                return len(self.dom.domain(sorts[name]))
+            except DecSemanticError:
+                return 1 << 30
+
+        level0 = [p for p in pending if not p.vars]
+        pending = [p for p in pending if p.vars]
+        while unbound:
+            step = self._solve_step(pending, unbound, sorts, universal)
+            if step is None:
+                step = self._generator_step(pending, unbound, universal)
+            if step is None:
+                name = self._pick_enum(pending, unbound, size)
+                step = Step("enum", (name,), sorts[name])
+            unbound -= set(step.names)
+            ready = [p for p in pending if not (p.vars & unbound)]
+            pending = [p for p in pending if p.vars & unbound]
+            step.parts = sorted(ready, key=lambda p: p.cls)
+            steps.append(step)
+        return level0, steps
+
+    def _pick_enum(self, pending: list[Part], unbound: set[str], size) -> str:
+        best = sorted(pending, key=lambda p: (p.cls, len(p.vars & unbound)))
+        for p in best:
+            if p.cls > 0:
+                break
+            candidates = sorted(p.vars & unbound, key=size)
+            if candidates:
+                return candidates[0]
+        return sorted(unbound, key=size)[0]
+
+    # ------------------------------------------------------------ solving equations
+
+    def _solve_step(self, pending, unbound, sorts, universal) -> Step | None:
+        for p in pending:
+            f = p.formula
+            if not isinstance(f, ir.FCmp) or f.op not in ("=", "!="):
+                continue
+            # The part prunes unless its two sides are equal.
+            equal_needed = (f.op == "=") == (p.pol != universal)
+            if not equal_needed:
+                continue
+            missing = p.vars & unbound
+            if len(missing) != 1:
+                continue
+            (name,) = missing
+            for lhs, rhs in ((f.left, f.right), (f.right, f.left)):
+                if ir.term_vars(rhs) & unbound:
+                    continue
+                fn = self._solver(lhs, name, self.g.compile_term(rhs))
+                if fn is not None:
+                    return Step("solve", (name,), sorts[name], value=fn)
+        return None
+
+    def _solver(self, term: ir.Term, name: str, other) -> Callable[[Env], object] | None:
+        """A function giving the value of variable `name` that makes term equal to other."""
+        if isinstance(term, ir.TVar) and term.name == name:
+            return other
+        if not isinstance(term, ir.TArith) or term.op not in ("+", "-"):
+            return None
+        left_has = name in ir.term_vars(term.left)
+        right_has = name in ir.term_vars(term.right)
+        if left_has == right_has:
+            return None
+        if left_has:
+            rest = self.g.compile_term(term.right)
+            if term.op == "+":
+                inner = lambda env: other(env) - rest(env)  # noqa: E731
+            else:
+                inner = lambda env: other(env) + rest(env)  # noqa: E731
+            return self._solver(term.left, name, inner)
+        rest = self.g.compile_term(term.left)
+        if term.op == "+":
+            inner = lambda env: other(env) - rest(env)  # noqa: E731
+        else:
+            inner = lambda env: rest(env) - other(env)  # noqa: E731
+        return self._solver(term.right, name, inner)
+
+    # ------------------------------------------------------------ generators
+
+    def _generator_step(self, pending, unbound, universal) -> Step | None:
+        best: tuple[int, Step] | None = None
+        for p in pending:
+            f = p.formula
+            if not isinstance(f, ir.FAtom):
+                continue
+            # The atom's falsity must decide the instance.
+            if p.pol == universal:
+                continue
+            if not (p.vars & unbound):
+                continue
+            count = self.g.candidate_count(f.pred)
+            if count is None:
+                continue
+            filters = []
+            binders = []
+            for i, a in enumerate(f.args):
+                if ir.term_vars(a) & unbound:
+                    if not _is_pattern(a):
+                        break
+                    binders.append(i)
+                else:
+                    filters.append((i, self.g.compile_term(a)))
+            else:
+                names = tuple(sorted(p.vars & unbound))
+                step = Step(
+                    "gen",
+                    names,
+                    pred=f.pred,
+                    patterns=f.args,
+                    filters=tuple(filters),
+                    binders=tuple(binders),
+                )
+                if best is None or count < best[0]:
+                    best = (count, step)
+        return best[1] if best else None
+
+
+def _is_pattern(t: ir.Term) -> bool:
+    if isinstance(t, (ir.TVar, ir.TConst)):
+        return True
+    if isinstance(t, ir.TCtor):
+        return all(_is_pattern(a) for a in t.args)
+    return False
+
+
+class QuantLoop:
+    """Runs a plan: enumerates instances, pruning as soon as a part decides one."""
+
+    def __init__(self, grounder, level0: list[Part], steps: list[Step], universal: bool) -> None:
+        self.g = grounder
+        self.dom = grounder.dom
+        self.level0 = [p.fn for p in level0]
+        self.steps = steps
+        self.step_fns = [[p.fn for p in s.parts] for s in steps]
+        self.universal = universal
+        self.sink: Callable[[GF], None] | None = None
+        self._domains: list[tuple | None] = [None] * len(steps)
+
+    def run(self, env: Env, sink: Callable[[GF], None] | None = None) -> GF:
+        """The conjunction (disjunction) of all instances; with a sink, each universal
+        instance is handed to it instead and the result is True."""
+        neutral = self.universal
+        env = dict(env)
+        try:
+            acc = self._eval(self.level0, env, [])
+        except Out:
+            return neutral
+        if acc is None:
+            return neutral
+        results: list[GF] = []
+        self.sink = sink
+        try:
+            if self._search(0, env, acc, results) is (not neutral):
+                return not neutral
+        finally:
+            self.sink = None
+        if sink is not None:
+            return True
+        return mk_and(results) if self.universal else mk_or(results)
+
+    def _eval(self, fns, env: Env, acc: list[GF]) -> list[GF] | None:
+        """Evaluate parts; None means a part decided the instance (it is neutral)."""
+        if not fns:
+            return acc
+        out = list(acc)
+        if self.universal:
+            for fn in fns:
+                v = fn(env)
+                if v is True:
+                    return None
+                if v is not False:
+                    out.append(v)
+        else:
+            for fn in fns:
+                v = fn(env)
+                if v is False:
+                    return None
+                if v is not True:
+                    out.append(v)
+        return out
+
+    def _leaf(self, acc: list[GF], results: list[GF]) -> GF | None:
+        if self.universal:
+            inst = mk_or(acc)
+            if self.sink is not None:
+                if inst is not True:
+                    self.sink(inst)
+                return None
+            if inst is False:
+                return False
+            if inst is not True:
+                results.append(inst)
+            return None
+        inst = mk_and(acc)
+        if inst is True:
+            return True
+        if inst is not False:
+            results.append(inst)
+        return None
+
+    def _search(self, depth: int, env: Env, acc: list[GF], results: list[GF]) -> GF | None:
+        if depth == len(self.steps):
+            return self._leaf(acc, results)
+        step = self.steps[depth]
+        fns = self.step_fns[depth]
+        for _ in self._bindings(depth, step, env):
+            try:
+                nxt = self._eval(fns, env, acc)
+            except Out:
+                continue
+            if nxt is None:
+                continue
+            r = self._search(depth + 1, env, nxt, results)
+            if r is not None:
+                return r
+        return None
+
+    def _bindings(self, depth: int, step: Step, env: Env):
+        """Set the step's variables in env for each binding (a generator of nothing)."""
+        if step.kind == "enum":
+            name = step.names[0]
+            values = self._domains[depth]
+            if values is None:
+                values = self.dom.domain(step.sort)
+                self._domains[depth] = values
+            for v in values:
+                env[name] = v
+                yield None
+            return
+        if step.kind == "solve":
+            name = step.names[0]
+            try:
+                v = step.value(env)
+            except Out:
+                return
+            if self.dom.in_sort(v, step.sort):
+                env[name] = v
+                yield None
+            return
+        index = self._index(step)
+        key = tuple(fn(env) for _, fn in step.filters)
+        names = step.names
+        unify = self.g._unify
+        patterns = [step.patterns[i] for i in step.binders]
+        for values in index.get(key, ()):
+            for n in names:
+                env.pop(n, None)
+            ok = True
+            for pat, v in zip(patterns, values, strict=True):
+                if not unify(pat, v, env):
+                    ok = False
+                    break
+            if ok:
+                yield None
+
+    def _index(self, step: Step) -> dict:
+        version, candidates = self.g.candidates_of(step.pred)
+        if step.index is None or step.version != version:
+            index: dict = {}
+            fpos = [i for i, _ in step.filters]
+            for args in candidates:
+                key = tuple(args[i] for i in fpos)
+                index.setdefault(key, []).append(tuple(args[i] for i in step.binders))
+            step.index = index
+            step.version = version
+        return step.index
