@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import os
 import re
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -640,6 +641,47 @@ def test_unknown_option_warns_on_stderr(tmp_path, capsys):
     assert f"{path}:{BODY}:1: warning: unknown option 'frobnicate'" in err
 
 
+# ---------------------------------------------------------------- positions after labels etc.
+
+
+@pytest.mark.parametrize(
+    ("body", "line", "col"),
+    [
+        ("Delta: Tall(Bob).\n", 0, 13),
+        ("Tall(James). Tall(Bob).\n", 0, 19),
+        ("Delta: [agent] Tall(agent) ->\n   Tall(Bob).\n", 1, 4 + len("Tall(")),
+        ("safety S: Tall(Bob).\n", 0, 16),
+        ("Tall(James). ; Tall(Bob\nTall(Bob).\n", 1, 6),
+        ("Tall(James) ; comment\n  & Tall(Bob).\n", 1, 10),
+    ],
+)
+def test_positions_after_labels_comments_and_line_breaks(tmp_path, capsys, body, line, col):
+    path, err = bad(tmp_path, capsys, body)
+    assert_located(err, path, BODY + line, col, "undeclared constant 'Bob'")
+
+
+# ---------------------------------------------------------------- large valid input
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="a sentence of 1000 conjuncts is valid but gives 'internal error: RecursionError' "
+    "(exit 70): the formula transformer/checker recurse once per binary operator",
+)
+def test_long_conjunction_is_not_an_internal_error(tmp_path, capsys):
+    path = write(tmp_path, PRELUDE + " & ".join(["Tall(James)"] * 1000) + ".\n")
+    rc, out, err = run_main(capsys, path)
+    assert rc == EXIT_OK, err
+    assert "1 model" in out
+
+
+def test_moderate_conjunction_works(tmp_path, capsys):
+    path = write(tmp_path, PRELUDE + " & ".join(["Tall(James)"] * 200) + ".\n")
+    rc, out, err = run_main(capsys, path)
+    assert rc == EXIT_OK, err
+    assert "1 model" in out
+
+
 # ---------------------------------------------------------------- a real process
 
 
@@ -666,3 +708,16 @@ def test_subprocess_reports_without_traceback(tmp_path, body, line, col, phrase)
     assert "Traceback" not in proc.stderr
     assert proc.stdout == ""
     assert_located(proc.stderr, path, line, col, phrase)
+
+
+@pytest.mark.skipif(shutil.which("seecer") is None, reason="console script not installed")
+def test_console_script_reports_without_traceback(tmp_path):
+    path = write(tmp_path, PRELUDE + "Tall(Bob).\n")
+    env = dict(os.environ)
+    env.pop("SEECER_DEBUG", None)
+    proc = subprocess.run(
+        ["seecer", "dec", str(path)], capture_output=True, text=True, env=env, timeout=120
+    )
+    assert proc.returncode == EXIT_BAD_INPUT
+    assert "Traceback" not in proc.stderr
+    assert_located(proc.stderr, path, BODY, 6, "undeclared constant 'Bob'")

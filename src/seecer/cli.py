@@ -1,6 +1,7 @@
-"""Command line: `seecer dec` (DEC reasoner), more subcommands as layers land.
+"""Command line: `seecer dec` (DEC reasoner), `seecer sequence` (action sequences).
 
-Exit codes: 0 done, 2 bad input (a located `file:line:col: message`), 70 an
+Exit codes: 0 done (`sequence`: Safe), 1 `sequence`: Unsafe, 3 `sequence`: Unknown,
+2 bad input (a located `file:line:col: message`), 70 an
 internal error (reported without a traceback unless SEECER_DEBUG is set).
 """
 
@@ -42,6 +43,31 @@ def _dec(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _sequence(args: argparse.Namespace) -> int:
+    from seecer.dec.reasoner import load_domain
+    from seecer.verify.report import json_report, text_report
+    from seecer.verify.sequence import InconsistentSequence, verify_sequence
+
+    dom = load_domain(args.file, args.include)
+    try:
+        result = verify_sequence(
+            dom, args.actions, only=args.only, solver=args.solver, timeout=args.timeout
+        )
+    except InconsistentSequence as exc:
+        for note in exc.warnings:
+            print(note, file=sys.stderr)
+        if args.json:
+            print(json.dumps(exc.to_json(), indent=2))
+        raise
+    for note in result.warnings:
+        print(note, file=sys.stderr)
+    if args.json:
+        print(json.dumps(json_report(result), indent=2))
+    else:
+        print(text_report(result))
+    return result.verdict.exit_code
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="seecer",
@@ -72,6 +98,52 @@ def build_parser() -> argparse.ArgumentParser:
         "--solver", default="cadical153", help="PySAT solver name (default: cadical153)"
     )
     dec.set_defaults(func=_dec)
+
+    seq = sub.add_parser(
+        "sequence",
+        help="verify a fixed action sequence against safety and goal properties",
+        description="Check that a sequence of actions, executed from every initial state the "
+        "environment allows, satisfies the environment's `safety` and `goal` properties. "
+        "Exit codes: 0 Safe, 1 Unsafe (a counterexample is printed), 2 bad input or an "
+        "environment inconsistent with the sequence, 3 Unknown (a limit was hit).",
+    )
+    seq.add_argument("file", metavar="ENV.e", help="the environment (.e) with its properties")
+    seq.add_argument(
+        "actions",
+        nargs="*",
+        metavar="ACTION",
+        help="ground event terms, e.g. Left or PickUp(Robot1,Cup); action i happens at "
+        "timepoint i-1",
+    )
+    seq.add_argument(
+        "-I",
+        dest="include",
+        action="append",
+        default=[],
+        metavar="DIR",
+        help="directory searched by `load` after the including file's own (repeatable)",
+    )
+    seq.add_argument(
+        "--only",
+        action="append",
+        default=None,
+        metavar="NAME",
+        help="check only this property (repeatable)",
+    )
+    seq.add_argument("--json", action="store_true", help="print one JSON object")
+    seq.add_argument(
+        "--timeout",
+        type=float,
+        default=None,
+        metavar="SECONDS",
+        help="give up (verdict Unknown, exit 3) when solving takes longer",
+    )
+    seq.add_argument(
+        "--solver",
+        default="glucose4",
+        help="PySAT solver name (default: glucose4; CaDiCaL cannot be interrupted by --timeout)",
+    )
+    seq.set_defaults(func=_sequence)
     return parser
 
 

@@ -145,13 +145,30 @@ class CnfBuilder:
         self.new_var = new_var
         self.clauses: list[list[int]] = []
         self.origins: list[int] = []
+        self.groups: list[object] = []
         self.origin = -1
+        # Incremental use: literals appended to every asserted clause (the negated
+        # activation literal of a layer or scope), and the group clauses belong to.
+        # Renaming definitions are never guarded: they only constrain fresh variables
+        # and may be shared by clauses of any group.
+        self.guard: list[int] = []
+        self.group: object = None
         self._pos: dict[int, int] = {}
         self._neg: dict[int, int] = {}
 
     def emit(self, clause: list[int]) -> None:
+        """An asserted clause (guarded when a guard is set)."""
+        if self.guard:
+            clause = clause + self.guard
         self.clauses.append(clause)
         self.origins.append(self.origin)
+        self.groups.append(self.group)
+
+    def _define(self, clause: list[int]) -> None:
+        """A renaming definition: never guarded, belongs to no group."""
+        self.clauses.append(clause)
+        self.origins.append(self.origin)
+        self.groups.append(None)
 
     def add(self, g: GF) -> None:
         """Assert a ground formula."""
@@ -216,9 +233,9 @@ class CnfBuilder:
         self._pos[g.serial] = x
         if g.op == "and":
             for k in g.kids:
-                self.emit([-x, self.lit_pos(k)])
+                self._define([-x, self.lit_pos(k)])
         else:
-            self.emit([-x] + [self.lit_pos(k) for k in g.kids])
+            self._define([-x] + [self.lit_pos(k) for k in g.kids])
         return x
 
     def lit_neg(self, g: GF) -> int:
@@ -233,10 +250,10 @@ class CnfBuilder:
         x = self._pos.get(g.serial) or self.new_var()
         self._neg[g.serial] = x
         if g.op == "and":
-            self.emit([x] + [-self.lit_neg(k) for k in g.kids])
+            self._define([x] + [-self.lit_neg(k) for k in g.kids])
         else:
             for k in g.kids:
-                self.emit([x, -self.lit_neg(k)])
+                self._define([x, -self.lit_neg(k)])
         return x
 
     def lit_equiv(self, g: GF) -> int:
@@ -249,5 +266,5 @@ class CnfBuilder:
 
     def _const_lit(self, value: bool) -> int:
         x = self.new_var()
-        self.emit([x] if value else [-x])
+        self._define([x] if value else [-x])
         return x

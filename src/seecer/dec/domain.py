@@ -302,6 +302,12 @@ class Domain:
         self._domain_cache[sort] = values
         return values
 
+    def set_range(self, sort: str, low: int, high: int) -> None:
+        """Change an integer sort's range (e.g. the horizon) and forget cached domains."""
+        self.ranges[sort] = (low, high)
+        self._domain_cache.clear()
+        self._set_cache.clear()
+
     def domain_set(self, sort: str) -> frozenset:
         cached = self._set_cache.get(sort)
         if cached is None:

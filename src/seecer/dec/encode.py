@@ -140,7 +140,14 @@ def _mentions(f: ir.Formula, preds: set[str]) -> bool:
 
 
 class Encoder:
-    """Builds the `Encoding` of a domain in one pass."""
+    """Builds the `Encoding` of a domain: in one pass (`encode`), or layer by layer.
+
+    A layer L holds what mentions timepoint L and nothing later (an occurrence
+    Happens(e,t) counts as mentioning t+1, since it needs a successor state): the
+    DEC axioms from L-1 to L, the completion of Happens at L-1, the sentence
+    instances whose latest timepoint is L. `seecer.dec.session.Session` builds
+    layers one at a time; `encode` builds everything at once.
+    """
 
     def __init__(self, dom: Domain) -> None:
         self.dom = dom
@@ -149,27 +156,37 @@ class Encoder:
         self.cnf = CnfBuilder(self.pool.new_aux)
         self.sentences: list[Sentence] = []
         self.has_ec = "HoldsAt" in dom.symbols and "Happens" in dom.symbols
+        self.constraints: list[Sentence] = []
+        self._released: set[str | None] | None = None
 
     def encode(self, extra: list[Sentence] | None = None) -> Encoding:
         start = _time.perf_counter()
-        constraints = self._classify()
-        self._complete()
-        self._fix_releases()
+        self.classify()
+        g = self.g
+        layers = range(g.tmin, g.tmax + 2)
+        for layer in layers:
+            self.complete_layer(layer)
+        for t in range(g.tmin, g.tmax + 1):
+            self.fix_releases_at(t)
         if self.has_ec:
-            self._releases_at_start()
-        for s in constraints + list(extra or []):
+            self.releases_at_start()
+        for s in self.constraints + list(extra or []):
             self._ground_sentence(s)
-        if self.has_ec:
-            self._dec_axioms()
-        self._mutex_xor()
+        for layer in range(g.tmin + 1, g.tmax + 1):
+            self.dec_axioms_layer(layer)
+        for layer in range(g.tmin, g.tmax + 1):
+            self.mutex_xor_layer(layer)
+        return self.encoding(_time.perf_counter() - start)
+
+    def encoding(self, seconds: float = 0.0) -> Encoding:
         enc = Encoding(self.dom, self.pool, self.g, self.cnf, self.sentences)
-        enc.seconds = _time.perf_counter() - start
+        enc.seconds = seconds
         return enc
 
     # ------------------------------------------------------------ sentences
 
-    def _classify(self) -> list[Sentence]:
-        """Register effect axioms and completion definitions; return the constraints."""
+    def classify(self) -> list[Sentence]:
+        """Register effect axioms and completion definitions; keep the constraints."""
         completions: dict[str, set[str | None]] = {}
         for c in self.dom.completions:
             if c.pred not in self.dom.symbols or self.dom.symbols[c.pred].kind != "predicate":
@@ -204,36 +221,70 @@ class Encoder:
                     self.g.add_definition(Definition(pred, h.args, hcond, tuple(hvars), index))
                     index += 1
             constraints.append(s)
+        self.constraints = constraints
+        for pred in self.g.completed:
+            if self._completion_applies(pred):
+                self.g.completed_candidates[pred] = []
         return constraints
 
-    def _ground_sentence(self, s: Sentence) -> None:
+    def register(self, s: Sentence) -> int:
+        """Give a sentence an origin index (for cores) and make it current."""
         self.cnf.origin = len(self.sentences)
         self.sentences.append(s)
+        return self.cnf.origin
+
+    def _ground_sentence(self, s: Sentence) -> None:
+        self.register(s)
         self.g.ground_sentence(s.formula, self.cnf.add)
         self.cnf.origin = BUILTIN_ORIGIN
 
     # ------------------------------------------------------------ completion
 
-    def _atoms_of(self, pred: str):
-        sym = self.dom.symbols[pred]
-        domains = [self.dom.domain(s) for s in sym.arg_sorts]
-        yield from itertools.product(*domains)
+    def _completion_applies(self, pred: str) -> bool:
+        # Like the DEC reasoner: an unlabelled `completion P` when no sentence defines
+        # P is a no-op (a labelled one makes P false everywhere).
+        return bool(self.g.definitions.get(pred)) or not self._unlabelled_only(pred)
 
-    def _complete(self) -> None:
-        """P(x) -> OR(definitions of P matching x), for every completed predicate P."""
+    def _unlabelled_only(self, pred: str) -> bool:
+        return all(c.label is None for c in self.dom.completions if c.pred == pred)
+
+    def atoms_at_layer(self, pred: str, layer: int):
+        """The ground atoms of pred whose latest timepoint is `layer` (Happens: t+1)."""
+        dom = self.dom
+        sym = dom.symbols[pred]
+        tpos = [i for i, s in enumerate(sym.arg_sorts) if s == "time"]
+        domains = [dom.domain(s) for s in sym.arg_sorts]
+        shift = 1 if pred == "Happens" else 0
+        if not tpos:
+            if layer == self.g.tmin:
+                yield from itertools.product(*domains)
+            return
+        if len(tpos) == 1:
+            t = layer - shift
+            if not (self.g.tmin <= t):
+                return
+            domains[tpos[0]] = (t,)
+            yield from itertools.product(*domains)
+            return
+        for args in itertools.product(*domains):
+            if max(args[i] for i in tpos) + shift == layer:
+                yield args
+
+    def complete_layer(self, layer: int) -> None:
+        """P(x) -> OR(definitions of P matching x), for the atoms of one layer."""
         g = self.g
+        self.cnf.origin = BUILTIN_ORIGIN
         for pred in sorted(g.completed):
-            if not g.definitions.get(pred) and self._unlabelled_only(pred):
-                # Like the DEC reasoner: an unlabelled `completion P` when no sentence
-                # defines P is a no-op (a labelled one makes P false everywhere).
+            if pred not in g.completed_candidates:
                 continue
-            candidates: list[tuple] = []
-            for args in self._atoms_of(pred):
-                if pred == "Happens" and args[1] == g.tmax:
-                    g.fixed[(pred, args)] = False
+            candidates = g.completed_candidates[pred]
+            for args in self.atoms_at_layer(pred, layer):
+                key = (pred, args)
+                if pred == "Happens" and args[1] >= g.tmax:
+                    # Happens at the last timepoint is ruled out (listed as false).
+                    g.fixed[key] = False
                     continue
                 body = g.defined_value(pred, args)
-                key = (pred, args)
                 if body is False:
                     g.fixed[key] = False
                     continue
@@ -242,10 +293,6 @@ class Encoder:
                     g.fixed[key] = True
                     continue
                 self.cnf.add(mk_or([-self.pool.var(key), body]))
-            g.completed_candidates[pred] = candidates
-
-    def _unlabelled_only(self, pred: str) -> bool:
-        return all(c.label is None for c in self.dom.completions if c.pred == pred)
 
     # ------------------------------------------------------------ DEC axioms
 
@@ -258,19 +305,19 @@ class Encoder:
     def _manual(self, fluent: tuple) -> bool:
         return self.dom.option_on("manualrelease") or fluent[0] in self.dom.manualrelease
 
-    def _fix_releases(self) -> None:
-        """Fix ReleasedAt where DEC7/DEC11 and the start condition decide it."""
+    def fix_releases_at(self, t: int) -> None:
+        """Fix ReleasedAt at t where DEC7/DEC11 and the start condition decide it."""
         if not self.has_ec:
             return
-        released_ctors = self._released_ctors()
-        g = self.g
+        if self._released is None:
+            self._released = self._released_ctors()
+        released_ctors = self._released
+        fixed = self.g.fixed
         for f in self._fluents():
             if not self._inertial(f):
-                for t in range(g.tmin, g.tmax + 1):
-                    g.fixed[("ReleasedAt", (f, t))] = True
+                fixed[("ReleasedAt", (f, t))] = True
             elif not self._manual(f) and f[0] not in released_ctors and None not in released_ctors:
-                for t in range(g.tmin, g.tmax + 1):
-                    g.fixed[("ReleasedAt", (f, t))] = False
+                fixed[("ReleasedAt", (f, t))] = False
 
     def _released_ctors(self) -> set[str | None]:
         out: set[str | None] = set()
@@ -280,7 +327,7 @@ class Encoder:
                 out.add(head.name if isinstance(head, ir.TCtor) else None)
         return out
 
-    def _releases_at_start(self) -> None:
+    def releases_at_start(self) -> None:
         g = self.g
         self.cnf.origin = BUILTIN_ORIGIN
         for f in self._fluents():
@@ -294,26 +341,27 @@ class Encoder:
             return known
         return self.pool.var(key)
 
-    def _dec_axioms(self) -> None:
+    def dec_axioms_layer(self, layer: int) -> None:
+        """DEC5-DEC11 from timepoint layer-1 to layer, for every fluent."""
         g = self.g
         add = self.cnf.add
         self.cnf.origin = DEC_ORIGIN
+        t = layer - 1
         for f in self._fluents():
-            for t in range(g.tmin, g.tmax):
-                h0 = self._lit("HoldsAt", f, t)
-                h1 = self._lit("HoldsAt", f, t + 1)
-                r0 = self._lit("ReleasedAt", f, t)
-                r1 = self._lit("ReleasedAt", f, t + 1)
-                ini = g.causes("Initiates", f, t)
-                ter = g.causes("Terminates", f, t)
-                rel = g.causes("Releases", f, t)
-                add(mk_or([neg(h0), r1, ter, h1]))  # DEC5
-                add(mk_or([h0, r1, ini, neg(h1)]))  # DEC6
-                add(mk_or([r0, rel, neg(r1)]))  # DEC7
-                add(mk_or([neg(r0), ini, ter, r1]))  # DEC8
-                self._implies(ini, mk_and([h1, neg(r1)]))  # DEC9
-                self._implies(ter, mk_and([neg(h1), neg(r1)]))  # DEC10
-                self._implies(rel, r1)  # DEC11
+            h0 = self._lit("HoldsAt", f, t)
+            h1 = self._lit("HoldsAt", f, t + 1)
+            r0 = self._lit("ReleasedAt", f, t)
+            r1 = self._lit("ReleasedAt", f, t + 1)
+            ini = g.causes("Initiates", f, t)
+            ter = g.causes("Terminates", f, t)
+            rel = g.causes("Releases", f, t)
+            add(mk_or([neg(h0), r1, ter, h1]))  # DEC5
+            add(mk_or([h0, r1, ini, neg(h1)]))  # DEC6
+            add(mk_or([r0, rel, neg(r1)]))  # DEC7
+            add(mk_or([neg(r0), ini, ter, r1]))  # DEC8
+            self._implies(ini, mk_and([h1, neg(r1)]))  # DEC9
+            self._implies(ter, mk_and([neg(h1), neg(r1)]))  # DEC10
+            self._implies(rel, r1)  # DEC11
         self.cnf.origin = BUILTIN_ORIGIN
 
     def _implies(self, ante: GF, cons: GF) -> None:
@@ -326,9 +374,11 @@ class Encoder:
 
     # ------------------------------------------------------------ mutex / xor
 
-    def _mutex_xor(self) -> None:
+    def mutex_xor_layer(self, layer: int) -> None:
+        """mutex/xor of fluents at `layer` and of events at `layer-1`."""
         dom = self.dom
         g = self.g
+        self.cnf.origin = BUILTIN_ORIGIN
         for decl, exactly_one in [(d, False) for d in dom.mutex] + [(d, True) for d in dom.xor]:
             syms = []
             for name in decl.symbols:
@@ -342,15 +392,16 @@ class Encoder:
                     f"{decl.kind} symbols must take the same argument sorts", decl.span
                 )
             pred = "HoldsAt" if syms[0].sort == "fluent" else "Happens"
-            last = g.tmax if pred == "HoldsAt" else g.tmax - 1
+            t = layer if pred == "HoldsAt" else layer - 1
+            if t < g.tmin:
+                continue
             domains = [dom.domain(s) for s in syms[0].arg_sorts]
             for args in itertools.product(*domains):
-                for t in range(g.tmin, last + 1):
-                    lits = [self._atom_lit(pred, ((s.name, *args), t)) for s in syms]
-                    for a, b in itertools.combinations(lits, 2):
-                        self.cnf.add(mk_or([neg(a), neg(b)]))
-                    if exactly_one:
-                        self.cnf.add(mk_or(lits))
+                lits = [self._atom_lit(pred, ((s.name, *args), t)) for s in syms]
+                for a, b in itertools.combinations(lits, 2):
+                    self.cnf.add(mk_or([neg(a), neg(b)]))
+                if exactly_one:
+                    self.cnf.add(mk_or(lits))
 
     def _atom_lit(self, pred: str, args: tuple) -> GF:
         key = (pred, args)

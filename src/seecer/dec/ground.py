@@ -104,6 +104,11 @@ class Grounder:
         # For predicates whose completion has been applied: the atoms that may be true.
         self.completed_candidates: dict[str, list[tuple]] = {}
         self._head_cache: dict[str, list[tuple]] = {}
+        # Horizon bookkeeping for incremental grounding: the latest timepoint an
+        # instance mentions (its layer; Happens(e,t) counts as t+1), and whether a
+        # part of it was dropped because it lay past the current horizon.
+        self.max_time = -1
+        self.truncated = False
 
     # ------------------------------------------------------------ definitions
 
@@ -128,7 +133,12 @@ class Grounder:
         key = (pred, args)
         cached = self._def_cache.get(key)
         if cached is not None:
-            return cached
+            value, layer = cached
+            if layer > self.max_time:
+                self.max_time = layer
+            return value
+        outer_time, outer_trunc = self.max_time, self.truncated
+        self.max_time, self.truncated = -1, False
         parts = []
         for d in self.candidates(pred, args):
             env: Env = {}
@@ -136,7 +146,11 @@ class Grounder:
                 continue
             parts.append(self._definition_body(d, env))
         result = mk_or(parts)
-        self._def_cache[key] = result
+        layer, truncated = self.max_time, self.truncated
+        if not truncated:
+            self._def_cache[key] = (result, layer)
+        self.max_time = max(outer_time, layer)
+        self.truncated = outer_trunc or truncated
         return result
 
     def _definition_body(self, d: Definition, env: Env) -> GF:
@@ -210,7 +224,12 @@ class Grounder:
         key = (pred, fluent, time)
         cached = self._cause_cache.get(key)
         if cached is not None:
-            return cached
+            value, layer = cached
+            if layer > self.max_time:
+                self.max_time = layer
+            return value
+        outer_time, outer_trunc = self.max_time, self.truncated
+        self.max_time, self.truncated = -1, False
         parts = []
         for d in self._fluent_candidates(pred, fluent):
             env: Env = {}
@@ -218,7 +237,11 @@ class Grounder:
                 continue
             parts.append(self._cause_body(d, env))
         result = mk_or(parts)
-        self._cause_cache[key] = result
+        layer, truncated = self.max_time, self.truncated
+        if not truncated:
+            self._cause_cache[key] = (result, layer)
+        self.max_time = max(outer_time, layer)
+        self.truncated = outer_trunc or truncated
         return result
 
     def _fluent_candidates(self, pred: str, fluent: ir.Value) -> list[Definition]:
@@ -288,11 +311,32 @@ class Grounder:
         fns = []
         for a, sort in zip(args, sorts, strict=True):
             fn = self.compile_term(a)
-            if self._needs_check(a, sort):
+            if sort == "time" and not isinstance(a, ir.TVar):
+                fns.append(self._checked_time(fn))
+            elif self._needs_check(a, sort):
                 fns.append(_checked(fn, sort, dom))
             else:
                 fns.append(fn)
         return fns
+
+    def _checked_time(self, fn: TermFn) -> TermFn:
+        """A time argument: inside the current horizon, else the instance drops out."""
+
+        def check(env: Env) -> ir.Value:
+            v = fn(env)
+            if v > self.tmax:
+                self.truncated = True
+                raise OUT
+            if v < self.tmin:
+                raise OUT
+            return v
+
+        return check
+
+    def set_horizon(self, tmax: int) -> None:
+        """Move the last timepoint (the domain's `time` range follows)."""
+        self.tmax = tmax
+        self.dom.set_range("time", self.tmin, tmax)
 
     def _needs_check(self, a: ir.Term, sort: str) -> bool:
         if isinstance(a, (ir.TArith, ir.TNeg, ir.TFunc, ir.TEnd)):
@@ -390,12 +434,26 @@ class Grounder:
         ids = pool.ids
         fixed = self.fixed
         is_happens = pred == "Happens"
-        tmax = self.tmax
+        tpos = [i for i, srt in enumerate(sym.arg_sorts) if srt == "time"]
+        tpos0 = tpos[0] if len(tpos) == 1 else None
 
         def atom(env: Env) -> GF:
             args = tuple(fn(env) for fn in fns)
-            if is_happens and args[1] == tmax:
-                raise OUT
+            if is_happens:
+                t = args[1] + 1
+                if t > self.tmax:
+                    self.truncated = True
+                    raise OUT
+                if t > self.max_time:
+                    self.max_time = t
+            elif tpos0 is not None:
+                t = args[tpos0]
+                if t > self.max_time:
+                    self.max_time = t
+            elif tpos:
+                t = max(args[i] for i in tpos)
+                if t > self.max_time:
+                    self.max_time = t
             key = (pred, args)
             v = ids.get(key)
             if v is None:
@@ -625,5 +683,3 @@ def _compile_junction(fns: list[FormFn], conjunctive: bool) -> FormFn:
         return mk_or(out)
 
     return disj
-
-

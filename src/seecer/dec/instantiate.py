@@ -208,14 +208,31 @@ class QuantLoop:
         self.steps = steps
         self.step_fns = [[p.fn for p in s.parts] for s in steps]
         self.universal = universal
-        self.sink: Callable[[GF], None] | None = None
-        self._domains: list[tuple | None] = [None] * len(steps)
+        self.sink: Callable[..., None] | None = None
+        self.window: dict[str, range] | None = None
+        self.layered = False
+        # Per depth: (layer, truncated) of the instance so far (see Grounder.max_time).
+        self._marks: list[tuple[int, bool]] = [(-1, False)] * (len(steps) + 1)
 
-    def run(self, env: Env, sink: Callable[[GF], None] | None = None) -> GF:
-        """The conjunction (disjunction) of all instances; with a sink, each universal
-        instance is handed to it instead and the result is True."""
+    def run(
+        self,
+        env: Env,
+        sink: Callable[..., None] | None = None,
+        layered: bool = False,
+        window: dict[str, range] | None = None,
+    ) -> GF:
+        """The conjunction (disjunction) of all instances.
+
+        With a sink, each universal instance is handed to it instead and the result
+        is True; with `layered`, the sink also gets the instance's layer and whether
+        it was truncated at the horizon (see Grounder.max_time); `window` restricts
+        the values of some variables (an optimisation: the sink filters anyway).
+        """
         neutral = self.universal
         env = dict(env)
+        g = self.g
+        if layered:
+            g.max_time, g.truncated = -1, False
         try:
             acc = self._eval(self.level0, env, [])
         except Out:
@@ -224,11 +241,16 @@ class QuantLoop:
             return neutral
         results: list[GF] = []
         self.sink = sink
+        self.layered = layered
+        self.window = window
+        self._marks[0] = (g.max_time, g.truncated)
         try:
             if self._search(0, env, acc, results) is (not neutral):
                 return not neutral
         finally:
             self.sink = None
+            self.window = None
+            self.layered = False
         if sink is not None:
             return True
         return mk_and(results) if self.universal else mk_or(results)
@@ -259,7 +281,11 @@ class QuantLoop:
             inst = mk_or(acc)
             if self.sink is not None:
                 if inst is not True:
-                    self.sink(inst)
+                    if self.layered:
+                        layer, truncated = self._marks[len(self.steps)]
+                        self.sink(inst, layer, truncated)
+                    else:
+                        self.sink(inst)
                 return None
             if inst is False:
                 return False
@@ -278,13 +304,20 @@ class QuantLoop:
             return self._leaf(acc, results)
         step = self.steps[depth]
         fns = self.step_fns[depth]
+        g = self.g
+        layered = self.layered
+        marks = self._marks
         for _ in self._bindings(depth, step, env):
+            if layered:
+                g.max_time, g.truncated = marks[depth]
             try:
                 nxt = self._eval(fns, env, acc)
             except Out:
                 continue
             if nxt is None:
                 continue
+            if layered:
+                marks[depth + 1] = (g.max_time, g.truncated)
             r = self._search(depth + 1, env, nxt, results)
             if r is not None:
                 return r
@@ -294,10 +327,9 @@ class QuantLoop:
         """Set the step's variables in env for each binding (a generator of nothing)."""
         if step.kind == "enum":
             name = step.names[0]
-            values = self._domains[depth]
+            values = self.window.get(name) if self.window else None
             if values is None:
                 values = self.dom.domain(step.sort)
-                self._domains[depth] = values
             for v in values:
                 env[name] = v
                 yield None

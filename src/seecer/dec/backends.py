@@ -1,0 +1,150 @@
+"""Incremental SAT back ends behind one small interface.
+
+`PySatBackend` drives a PySAT solver (CaDiCaL by default): pure Boolean, the
+fastest. `Z3Backend` drives a z3 Solver over the same clauses, so the plan
+verifier can conjoin constraints over integers and reals with the environment
+(`z3_bool` gives the z3 variable of a DIMACS variable). Both answer
+`solve(assumptions)` with True, False or None (unknown: budget or interrupt),
+keep learned clauses between calls, and report a core over the assumptions.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from typing import Protocol
+
+from pysat.solvers import Solver
+
+
+class Backend(Protocol):
+    def add_clause(self, clause: Sequence[int]) -> None: ...
+
+    def solve(self, assumptions: Sequence[int] = ()) -> bool | None: ...
+
+    def true_vars(self) -> set[int]: ...
+
+    def core(self) -> list[int]: ...
+
+    def close(self) -> None: ...
+
+
+class PySatBackend:
+    """A PySAT solver used incrementally (clauses added between calls)."""
+
+    name = "pysat"
+
+    def __init__(self, solver: str = "cadical153", clauses: Iterable[Sequence[int]] = ()) -> None:
+        self.solver_name = solver
+        self._s = Solver(name=solver, bootstrap_with=list(clauses))
+        self.calls = 0
+
+    def add_clause(self, clause: Sequence[int]) -> None:
+        self._s.add_clause(list(clause))
+
+    def add_clauses(self, clauses: Iterable[Sequence[int]]) -> None:
+        self._s.append_formula([list(c) for c in clauses])
+
+    def solve(self, assumptions: Sequence[int] = ()) -> bool | None:
+        self.calls += 1
+        return self._s.solve(assumptions=list(assumptions))
+
+    def true_vars(self) -> set[int]:
+        model = self._s.get_model() or []
+        return {lit for lit in model if lit > 0}
+
+    def core(self) -> list[int]:
+        return list(self._s.get_core() or [])
+
+    def close(self) -> None:
+        self._s.delete()
+
+
+class Z3Backend:
+    """The same interface over z3, which also accepts arbitrary z3 Boolean terms."""
+
+    name = "z3"
+
+    def __init__(self, clauses: Iterable[Sequence[int]] = ()) -> None:
+        import z3
+
+        self._z3 = z3
+        self._s = z3.Solver()
+        self._vars: dict[int, object] = {}
+        self._model = None
+        self.calls = 0
+        for c in clauses:
+            self.add_clause(c)
+
+    def z3_bool(self, var: int):
+        """The z3 Bool standing for DIMACS variable `var`."""
+        b = self._vars.get(var)
+        if b is None:
+            b = self._z3.Bool(f"v{var}")
+            self._vars[var] = b
+        return b
+
+    def _lit(self, lit: int):
+        b = self.z3_bool(abs(lit))
+        return b if lit > 0 else self._z3.Not(b)
+
+    def add_clause(self, clause: Sequence[int]) -> None:
+        if not clause:
+            self._s.add(self._z3.BoolVal(False))
+        elif len(clause) == 1:
+            self._s.add(self._lit(clause[0]))
+        else:
+            self._s.add(self._z3.Or([self._lit(x) for x in clause]))
+
+    def add_clauses(self, clauses: Iterable[Sequence[int]]) -> None:
+        for c in clauses:
+            self.add_clause(c)
+
+    def add_term(self, term) -> None:
+        """Assert any z3 Boolean term (plan constraints over ints/reals)."""
+        self._s.add(term)
+
+    def solve(self, assumptions: Sequence[int] = ()) -> bool | None:
+        self.calls += 1
+        result = self._s.check(*[self._lit(a) for a in assumptions])
+        if result == self._z3.sat:
+            self._model = self._s.model()
+            return True
+        self._model = None
+        if result == self._z3.unsat:
+            return False
+        return None
+
+    def true_vars(self) -> set[int]:
+        m = self._model
+        if m is None:
+            return set()
+        out = set()
+        for v, b in self._vars.items():
+            if self._z3.is_true(m.eval(b, model_completion=True)):
+                out.add(v)
+        return out
+
+    def model(self):
+        """The last z3 model (for reading plan variables)."""
+        return self._model
+
+    def core(self) -> list[int]:
+        names = {str(b): v for v, b in self._vars.items()}
+        out = []
+        for t in self._s.unsat_core():
+            if self._z3.is_not(t):
+                out.append(-names[str(t.arg(0))])
+            else:
+                out.append(names[str(t)])
+        return out
+
+    def close(self) -> None:
+        self._s = None  # type: ignore[assignment]
+
+
+def make_backend(kind: str = "pysat", solver: str = "cadical153") -> PySatBackend | Z3Backend:
+    if kind == "pysat":
+        return PySatBackend(solver)
+    if kind == "z3":
+        return Z3Backend()
+    raise ValueError(f"unknown back end '{kind}' (pysat or z3)")
