@@ -320,22 +320,28 @@ def test_sequence_contradicting_environment_names_the_action(tmp_path, capsys):
     code, _, err = run(capsys, "sequence", env, "Clean", "Clean", "Clean")
     assert code == 2
     assert "contradicts action 2 'Clean' at timepoint 1" in err
-    # One Clean is fine: consistent, and then it is checked normally.
-    assert verify_sequence(load_domain(str(env)), ["Clean"]).verdict is Verdict.UNSAFE
+    # One Clean is fine: consistent, and then it is checked normally (Clean cleans every
+    # room here, so AllClean holds).
+    assert verify_sequence(load_domain(str(env)), ["Clean"]).verdict is Verdict.SAFE
 
 
 def test_environment_forcing_other_events_is_inconsistent(tmp_path):
     # "Nothing else happens": a trigger axiom forcing an event outside the sequence clashes.
     env = write(
         tmp_path,
+        "event Wait\n"
         "[time] HoldsAt(Dirty(1),time) -> Happens(Clean,time).\n"
         "HoldsAt(Dirty(1),0).\n"
         "goal AllClean: [room] !HoldsAt(Dirty(room),End).\n",
         name="trig.e",
     )
+    dom = load_domain(str(env))
     with pytest.raises(InconsistentSequence) as info:
-        verify_sequence(load_domain(str(env)), [])
-    assert info.value.prefix == 0
+        verify_sequence(dom, ["Wait"])
+    assert info.value.prefix == 1 and info.value.time == 0
+    assert any(line.startswith(f"{env}:9:1:") for line in info.value.core)
+    # The triggered event itself is fine.
+    assert verify_sequence(dom, ["Clean"]).verdict is Verdict.SAFE
 
 
 def test_range_time_is_overridden_with_a_warning(tmp_path, capsys):
@@ -345,15 +351,16 @@ def test_range_time_is_overridden_with_a_warning(tmp_path, capsys):
     assert any(
         w.startswith(f"{env}:8:1: warning: `range time 0 9` ignored") for w in data["warnings"]
     )
-    assert code == 1
-    capsys.readouterr()
-    run(capsys, "sequence", env, "Clean")
+    assert code == 0  # Clean cleans every room here
+    code, data = run_json(capsys, "sequence", env)
+    assert code == 1 and data["horizon"] == 0
 
 
 def test_completion_happens_is_dropped_with_a_note(tmp_path, capsys):
     env = write(tmp_path, "completion Happens\ngoal AllClean: [room] !HoldsAt(Dirty(room),End).\n")
     code, _, err = run(capsys, "sequence", env, "Clean")
-    assert code == 1  # not vacuous: the sequence's own Happens are the only ones
+    # Kept, the completion would fix every Happens false and contradict the sequence (exit 2).
+    assert code == 0
     assert f"{env}:8:1: note: `completion Happens` ignored" in err
 
 
@@ -445,3 +452,58 @@ def test_dec_subcommand_still_ignores_properties(capsys):
     code, out, err = run(capsys, "dec", ROOT / "examples" / "dec" / "robot_delivery.e")
     assert code == 0
     assert "model 1:" in out
+
+
+def test_readme_outputs_are_real(capsys, monkeypatch):
+    """The two `seecer sequence` runs shown in the README print exactly what is shown."""
+    import re
+    import shlex
+
+    monkeypatch.chdir(ROOT)
+    readme = (ROOT / "README.md").read_text()
+    section = readme[readme.index("## Action sequences: `seecer sequence`") :]
+    blocks = re.findall(r"```\n\$ (seecer sequence [^\n]*)\n(.*?)```", section, re.S)
+    assert len(blocks) == 2
+    for command, shown in blocks:
+        code, out, _ = run(capsys, *shlex.split(command)[1:])
+        assert out == shown, command
+        assert code == (0 if "--only" in command else 1)
+
+
+def test_instances_without_variables(tmp_path, capsys):
+    # A goal with no variables fails at End; a safety property without a time variable
+    # has no timepoint; both are reported with an empty instance.
+    env = write(
+        tmp_path,
+        "goal G: !HoldsAt(Dirty(1),End).\nsafety S: !HoldsAt(Dirty(2),0).\n"
+        "safety T: [room,time] HoldsAt(Dirty(room),time) -> HoldsAt(Dirty(room),time+1).\n",
+    )
+    code, data = run_json(capsys, "sequence", env, "Clean", "Clean")
+    assert code == 1
+    by_name = {v["property"]: v for v in data["violations"]}
+    assert by_name["S"] == {"property": "S", "kind": "safety", "instance": {}, "time": None}
+    # G holds: Clean cleans every room, and nothing makes a room dirty again.
+    assert "G" not in by_name
+    # T fails when a dirty room is cleaned, at the first timepoint: time=0 (time+1 = 1).
+    assert by_name["T"]["time"] == 0
+    statuses = {p["name"]: p["status"] for p in data["properties"]}
+    assert statuses == {"G": "holds", "S": "fails", "T": "fails"}
+
+
+def test_goal_without_variables_fails_at_end(tmp_path, capsys):
+    env = write(tmp_path, "goal G: HoldsAt(Dirty(1),End).\n")
+    code, data = run_json(capsys, "sequence", env, "Clean", "Clean", "Clean")
+    assert code == 1
+    assert data["violations"] == [{"property": "G", "kind": "goal", "instance": {}, "time": 3}]
+
+
+def test_evaluate_ground_formulas():
+    from seecer.dec.cnf import mk_and, mk_or
+    from seecer.verify.counterexample import evaluate
+
+    g = mk_or([mk_and([1, -2]), 3])
+    assert evaluate(g, {1}) is True
+    assert evaluate(g, {1, 2}) is False
+    assert evaluate(g, {2, 3}) is True
+    assert evaluate(True, set()) is True and evaluate(False, {1}) is False
+    assert evaluate(-4, set()) is True and evaluate(4, set()) is False

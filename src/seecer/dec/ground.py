@@ -103,7 +103,7 @@ class Grounder:
         self.fixed: dict[tuple, bool] = {}
         # For predicates whose completion has been applied: the atoms that may be true.
         self.completed_candidates: dict[str, list[tuple]] = {}
-        self._head_cache: dict[str, list[tuple]] = {}
+        self._head_cache: dict[tuple, list[tuple]] = {}
         # Horizon bookkeeping for incremental grounding: the latest timepoint an
         # instance mentions (its layer; Happens(e,t) counts as t+1), and whether a
         # part of it was dropped because it lay past the current horizon.
@@ -498,13 +498,24 @@ class Grounder:
     def candidates_of(self, pred: str) -> tuple[object, list[tuple]]:
         """(version, argument tuples of pred's atoms that may be true)."""
         if pred in self._computed:
-            cached = self._head_cache.get(pred)
+            # Head instances range over the time sort, so they follow the horizon.
+            key = (pred, self.tmax)
+            cached = self._head_cache.get(key)
             if cached is None:
                 cached = self._head_instances(pred)
-                self._head_cache[pred] = cached
-            return 0, cached
+                self._head_cache[key] = cached
+            return key, cached
         lst = self.completed_candidates[pred]
         return len(lst), lst
+
+    def layer_shift(self, pred: str) -> tuple[tuple[int, ...], int] | None:
+        """For a completed predicate: its time positions and how much an atom's layer
+        exceeds its time (1 for Happens); None for other predicates."""
+        if pred in self._computed or pred not in self.completed_candidates:
+            return None
+        sym = self.dom.symbols[pred]
+        tpos = tuple(i for i, s in enumerate(sym.arg_sorts) if s == "time")
+        return tpos, (1 if pred == "Happens" else 0)
 
     def candidate_count(self, pred: str) -> int | None:
         """How many atoms of pred may be true, or None when any may be."""

@@ -54,6 +54,9 @@ class Step:
     parts: list[Part] = field(default_factory=list)
     index: dict | None = None
     version: object = None
+    # For completed predicates: (index into filters, shift) of time filters, so that
+    # an atom past the horizon marks the instance truncated instead of false.
+    time_filters: tuple[tuple[int, int], ...] = ()
 
 
 class Planner:
@@ -177,6 +180,13 @@ class Planner:
                     filters.append((i, self.g.compile_term(a)))
             else:
                 names = tuple(sorted(p.vars & unbound))
+                time_filters: list[tuple[int, int]] = []
+                shift = self.g.layer_shift(f.pred)
+                if shift is not None:
+                    tpos, extra = shift
+                    for k, (i, _) in enumerate(filters):
+                        if i in tpos:
+                            time_filters.append((k, extra))
                 step = Step(
                     "gen",
                     names,
@@ -184,6 +194,7 @@ class Planner:
                     patterns=f.args,
                     filters=tuple(filters),
                     binders=tuple(binders),
+                    time_filters=tuple(time_filters),
                 )
                 if best is None or count < best[0]:
                     best = (count, step)
@@ -346,6 +357,14 @@ class QuantLoop:
             return
         index = self._index(step)
         key = tuple(fn(env) for _, fn in step.filters)
+        if step.time_filters:
+            g = self.g
+            for k, extra in step.time_filters:
+                t = key[k]
+                if isinstance(t, int) and t + extra > g.tmax:
+                    # Not completed yet: the atom lies past the horizon.
+                    g.truncated = True
+                    return
         names = step.names
         unify = self.g._unify
         patterns = [step.patterns[i] for i in step.binders]

@@ -12,7 +12,7 @@ import itertools
 from dataclasses import dataclass, field
 
 from seecer.dec import ir
-from seecer.dec.cnf import GF, Node
+from seecer.dec.cnf import GF
 from seecer.dec.domain import Domain, Sentence
 from seecer.dec.ground import Grounder, Out
 from seecer.dec.ir import format_value
@@ -147,8 +147,8 @@ class Counterexample:
         for t in self.times()[1:]:
             now = set(self.model.true_fluents(t))
             out[str(t)] = {
-                "-": sorted((format_value(f) for f in prev - now)),
-                "+": sorted((format_value(f) for f in now - prev)),
+                "-": sorted(format_value(f) for f in prev - now),
+                "+": sorted(format_value(f) for f in now - prev),
             }
             prev = now
         return out

@@ -1,0 +1,480 @@
+"""An incremental DEC reasoning session: ground each timepoint once, solve many times.
+
+The plan verifier adds one timepoint per performed action and asks thousands of
+questions along many paths. A `Session` keeps one solver and one grounding:
+
+- `extend()` grounds layer H+1 only (DEC axioms from H to H+1, the completion of
+  Happens at H, the sentence instances whose latest timepoint is H+1). Every
+  clause of layer L carries the activation literal of L, so moving the horizon
+  down (`set_horizon`) or back up costs nothing: a query at horizon H assumes the
+  literals of layers 0..H, and layers built earlier are reused, never re-ground.
+- An instance that only exists in truncated form at the current horizon (a part
+  of it mentions a later timepoint and was dropped, as in the one-shot grounding)
+  is added under the horizon's own literal and re-ground when the horizon grows.
+- `push()`/`pop()` open and close scopes for path facts (`add_clause`,
+  `happens_exactly`, formulas): a scope is an activation literal, so popping is
+  one unit clause and the solver keeps what it learned.
+
+The models of a session at horizon H are exactly those of the one-shot encoding
+with `range time 0 H` (tested on every shipped example).
+"""
+
+from __future__ import annotations
+
+import time as _time
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+
+from seecer.dec import ir
+from seecer.dec.backends import PySatBackend, Z3Backend, make_backend
+from seecer.dec.cnf import GF, mk_or, neg
+from seecer.dec.domain import Domain, Sentence
+from seecer.dec.encode import BUILTIN_ORIGIN, Encoder, Encoding
+from seecer.dec.instantiate import Out
+from seecer.dec.model import DecModel
+from seecer.dec.solve import decode
+from seecer.errors import SeecerError
+
+
+@dataclass
+class SessionStats:
+    ground_seconds: float = 0.0
+    solve_seconds: float = 0.0
+    solver_calls: int = 0
+    layers_built: int = 0
+
+
+def _time_window(f: ir.Formula, dom: Domain) -> tuple[str, int, int] | None:
+    """For a sentence with one top-level time variable v whose every time argument
+    is `v + c`: (v, min c, max c), so an instance of layer L has v in
+    [L - max c, L - min c] (Happens counts one more). None when that does not hold."""
+    tvars: list[str] = []
+    body = f
+    while isinstance(body, ir.FQuant) and body.kind == "forall":
+        tvars.extend(n for n, srt in body.variables if srt == "time")
+        body = body.body
+    if len(tvars) != 1:
+        return None
+    (name,) = tvars
+    offsets: list[int] = []
+
+    def offset(t: ir.Term) -> int | None:
+        if isinstance(t, ir.TVar) and t.name == name:
+            return 0
+        if (
+            isinstance(t, ir.TArith)
+            and t.op in ("+", "-")
+            and isinstance(t.left, ir.TVar)
+            and t.left.name == name
+            and isinstance(t.right, ir.TConst)
+            and isinstance(t.right.value, int)
+        ):
+            return t.right.value if t.op == "+" else -t.right.value
+        return None
+
+    def walk(g: ir.Formula) -> bool:
+        if isinstance(g, ir.FAtom):
+            sorts = dom.symbols[g.pred].arg_sorts
+            for a, sort in zip(g.args, sorts, strict=True):
+                if sort != "time":
+                    continue
+                off = offset(a)
+                if off is None:
+                    return False
+                offsets.append(off + (1 if g.pred == "Happens" else 0))
+            return True
+        if isinstance(g, ir.FNot):
+            return walk(g.operand)
+        if isinstance(g, (ir.FAnd, ir.FOr)):
+            return all(walk(p) for p in g.parts)
+        if isinstance(g, (ir.FImp, ir.FIff)):
+            return walk(g.left) and walk(g.right)
+        if isinstance(g, ir.FQuant):
+            return walk(g.body)
+        return True
+
+    if not walk(body) or not offsets:
+        return None
+    return name, min(offsets), max(offsets)
+
+
+def _horizon_dependent(f: ir.Formula) -> bool:
+    """Does a quantifier below the top-level universal prefix range over time?"""
+    body = f
+    while isinstance(body, ir.FQuant) and body.kind == "forall":
+        body = body.body
+
+    def walk(g: ir.Formula) -> bool:
+        if isinstance(g, ir.FQuant):
+            if any(s == "time" for _, s in g.variables):
+                return True
+            return walk(g.body)
+        if isinstance(g, ir.FNot):
+            return walk(g.operand)
+        if isinstance(g, (ir.FAnd, ir.FOr)):
+            return any(walk(p) for p in g.parts)
+        if isinstance(g, (ir.FImp, ir.FIff)):
+            return walk(g.left) or walk(g.right)
+        return False
+
+    return walk(body) or _mentions_end(f)
+
+
+def _mentions_end(f: ir.Formula) -> bool:
+    def term(t: ir.Term) -> bool:
+        if isinstance(t, ir.TEnd):
+            return True
+        if isinstance(t, (ir.TCtor, ir.TFunc)):
+            return any(term(a) for a in t.args)
+        if isinstance(t, ir.TArith):
+            return term(t.left) or term(t.right)
+        if isinstance(t, ir.TNeg):
+            return term(t.operand)
+        return False
+
+    if isinstance(f, ir.FAtom):
+        return any(term(a) for a in f.args)
+    if isinstance(f, ir.FCmp):
+        return term(f.left) or term(f.right)
+    if isinstance(f, ir.FNot):
+        return _mentions_end(f.operand)
+    if isinstance(f, (ir.FAnd, ir.FOr)):
+        return any(_mentions_end(p) for p in f.parts)
+    if isinstance(f, (ir.FImp, ir.FIff)):
+        return _mentions_end(f.left) or _mentions_end(f.right)
+    if isinstance(f, ir.FQuant):
+        return _mentions_end(f.body)
+    return False
+
+
+class Session:
+    """A growing, scoped DEC encoding over one incremental solver."""
+
+    def __init__(
+        self,
+        domain: Domain,
+        backend: str = "pysat",
+        solver: str = "cadical153",
+        horizon: int | None = None,
+    ) -> None:
+        self.dom = domain
+        tmin = domain.ranges.get("time", (0, 0))[0]
+        domain.set_range("time", tmin, tmin)
+        self.enc = Encoder(domain)
+        self.g = self.enc.g
+        self.pool = self.enc.pool
+        self.cnf = self.enc.cnf
+        self.backend: PySatBackend | Z3Backend = make_backend(backend, solver)
+        self.stats = SessionStats()
+        self.tmin = tmin
+        self.horizon = tmin
+        self.built = tmin - 1
+        self._layer_lits: dict[int, int] = {}
+        self._horizon_lits: dict[int, int] = {}
+        self._horizon_done: set[int] = set()
+        self._scopes: list[int] = []
+        self._sent = 0
+        self._layer_of_sentence: dict[int, tuple[object, int | None, bool]] = {}
+        start = _time.perf_counter()
+        self.enc.classify()
+        if self.enc.has_ec:
+            self.enc.fix_releases_at(tmin)
+        self._plans = []
+        for s in self.enc.constraints:
+            self._plans.append(self._plan_sentence(s))
+        self.stats.ground_seconds += _time.perf_counter() - start
+        self._build_layer(tmin)
+        self._horizon_clauses(tmin)
+        if horizon is not None:
+            self.set_horizon(horizon)
+
+    # ------------------------------------------------------------ layers
+
+    def _plan_sentence(self, s: Sentence):
+        origin = self.enc.register(s)
+        dependent = _horizon_dependent(s.formula)
+        window = None if dependent else _time_window(s.formula, self.dom)
+        return (s, origin, dependent, window)
+
+    def _layer_lit(self, layer: int) -> int:
+        lit = self._layer_lits.get(layer)
+        if lit is None:
+            lit = self.pool.new_aux()
+            self._layer_lits[layer] = lit
+        return lit
+
+    def _horizon_lit(self, h: int) -> int:
+        lit = self._horizon_lits.get(h)
+        if lit is None:
+            lit = self.pool.new_aux()
+            self._horizon_lits[h] = lit
+        return lit
+
+    def _build_layer(self, layer: int) -> None:
+        """Ground the clauses whose latest timepoint is `layer` (once)."""
+        start = _time.perf_counter()
+        enc, g, cnf = self.enc, self.g, self.cnf
+        self.g.set_horizon(layer)
+        cnf.guard = [-self._layer_lit(layer)]
+        cnf.group = ("layer", layer)
+        if self.enc.has_ec:
+            enc.fix_releases_at(layer)
+        enc.complete_layer(layer)
+        if layer == self.tmin and enc.has_ec:
+            enc.releases_at_start()
+        for s, origin, dependent, window in self._plans:
+            if dependent:
+                continue
+            cnf.origin = origin
+            restrict = None
+            if window is not None:
+                name, low, high = window
+                restrict = {name: range(max(self.tmin, layer - high), layer - low + 1)}
+            self._ground_layered(s.formula, layer, restrict)
+        cnf.origin = BUILTIN_ORIGIN
+        if layer > self.tmin and enc.has_ec:
+            enc.dec_axioms_layer(layer)
+        enc.mutex_xor_layer(layer)
+        cnf.guard = []
+        cnf.group = None
+        self.built = layer
+        self.stats.layers_built += 1
+        self._flush()
+        self.stats.ground_seconds += _time.perf_counter() - start
+
+    def _ground_layered(self, f: ir.Formula, layer: int, window) -> None:
+        """Add the instances of f whose latest timepoint is `layer`; truncated ones
+        go under the horizon literal of `layer`."""
+        cnf = self.cnf
+        layer_guard = [-self._layer_lit(layer)]
+        horizon_guard = [-self._horizon_lit(layer)]
+
+        def sink(inst: GF, inst_layer: int, truncated: bool) -> None:
+            if truncated:
+                cnf.guard = horizon_guard
+                cnf.group = ("horizon", layer)
+                cnf.add(inst)
+                cnf.guard = layer_guard
+                cnf.group = ("layer", layer)
+            elif inst_layer == layer or (inst_layer < self.tmin and layer == self.tmin):
+                cnf.add(inst)
+
+        g = self.g
+        if isinstance(f, ir.FQuant) and f.kind == "forall":
+            g._quant_loop(f, True).run({}, sink=sink, layered=True, window=window)
+            return
+        g.max_time, g.truncated = -1, False
+        try:
+            inst = g.compile(f, True)({})
+        except Out:
+            return
+        sink(inst, g.max_time, g.truncated)
+
+    def _horizon_clauses(self, h: int) -> None:
+        """Clauses valid at horizon h only: truncated instances were added while
+        building layer h; horizon-dependent sentences are ground here, once per h."""
+        if h in self._horizon_done:
+            return
+        start = _time.perf_counter()
+        self.g.set_horizon(h)
+        cnf = self.cnf
+        cnf.guard = [-self._horizon_lit(h)]
+        cnf.group = ("horizon", h)
+        for s, origin, dependent, _window in self._plans:
+            if not dependent:
+                continue
+            cnf.origin = origin
+            self.g.ground_sentence(s.formula, cnf.add)
+        cnf.guard = []
+        cnf.group = None
+        cnf.origin = BUILTIN_ORIGIN
+        self._horizon_done.add(h)
+        self._flush()
+        self.stats.ground_seconds += _time.perf_counter() - start
+
+    def _flush(self) -> None:
+        """Send the clauses produced since the last flush to the solver."""
+        clauses = self.cnf.clauses
+        if self._sent < len(clauses):
+            self.backend.add_clauses(clauses[self._sent :])
+            self._sent = len(clauses)
+
+    def extend(self) -> int:
+        """Add one timepoint; returns the new horizon."""
+        self.set_horizon(self.horizon + 1)
+        return self.horizon
+
+    def set_horizon(self, h: int) -> None:
+        """Make h the last timepoint, grounding any layer not built yet."""
+        if h < self.tmin:
+            raise SeecerError(f"horizon {h} is before the first timepoint {self.tmin}")
+        while self.built < h:
+            self._build_layer(self.built + 1)
+        self._horizon_clauses(h)
+        self.horizon = h
+        self.g.set_horizon(h)
+
+    # ------------------------------------------------------------ scopes and facts
+
+    def push(self) -> int:
+        """Open a scope: what is added until `pop` holds only inside it."""
+        lit = self.pool.new_aux()
+        self._scopes.append(lit)
+        return len(self._scopes)
+
+    def pop(self) -> None:
+        """Close the innermost scope; its clauses are disabled for good."""
+        if not self._scopes:
+            raise SeecerError("pop without push")
+        lit = self._scopes.pop()
+        self.backend.add_clause([-lit])
+
+    @property
+    def depth(self) -> int:
+        return len(self._scopes)
+
+    def _scope_guard(self) -> list[int]:
+        return [-self._scopes[-1]] if self._scopes else []
+
+    def literal(self, pred: str, args: tuple) -> GF:
+        """The literal (or constant) of a ground atom, creating its variable if needed."""
+        key = (pred, args)
+        known = self.g.fixed.get(key)
+        if known is not None:
+            return known
+        return self.pool.var(key)
+
+    def add(self, g: GF) -> None:
+        """Assert a ground formula in the current scope."""
+        self.cnf.guard = self._scope_guard()
+        self.cnf.group = ("scope", len(self._scopes))
+        self.cnf.add(g)
+        self.cnf.guard = []
+        self.cnf.group = None
+        self._flush()
+
+    def add_clause(self, lits: Sequence[int]) -> None:
+        self.add(mk_or(list(lits)))
+
+    def add_formula(self, f: ir.Formula, polarity: bool = True) -> GF:
+        """Ground a closed typed formula at the current horizon and assert it in scope."""
+        g = self.ground(f, polarity)
+        self.add(g)
+        return g
+
+    def ground(self, f: ir.Formula, polarity: bool = True) -> GF:
+        """Ground a closed typed formula at the current horizon (not asserted)."""
+        self.g.set_horizon(self.horizon)
+        start = _time.perf_counter()
+        try:
+            g = self.g.compile(f, polarity)({})
+        except Out:
+            g = polarity  # a dropped instance is neutral
+        self._flush()
+        self.stats.ground_seconds += _time.perf_counter() - start
+        return g
+
+    def happens_exactly(self, t: int, events: Iterable[ir.Value]) -> None:
+        """In the current scope: at t these events happen and no other does."""
+        chosen = set(events)
+        out: list[GF] = []
+        for e in self.dom.domain("event"):
+            lit = self.literal("Happens", (e, t))
+            out.append(lit if e in chosen else neg(lit))
+        from seecer.dec.cnf import mk_and
+
+        self.add(mk_and(out))
+
+    # ------------------------------------------------------------ solving
+
+    def assumptions(self) -> list[int]:
+        lits = [self._layer_lits[layer] for layer in range(self.tmin, self.horizon + 1)]
+        lits.append(self._horizon_lit(self.horizon))
+        lits.extend(self._scopes)
+        return lits
+
+    def solve(self, assumptions: Sequence[int] = ()) -> bool | None:
+        """Is there a model at the current horizon, in the current scope?"""
+        start = _time.perf_counter()
+        self._flush()
+        result = self.backend.solve(self.assumptions() + list(assumptions))
+        self.stats.solve_seconds += _time.perf_counter() - start
+        self.stats.solver_calls += 1
+        return result
+
+    def core(self) -> list[int]:
+        return self.backend.core()
+
+    def shown_vars(self) -> list[int]:
+        """Atoms of the active clauses and the state of inertial fluents up to the horizon."""
+        active = {("layer", layer) for layer in range(self.tmin, self.horizon + 1)}
+        active.add(("horizon", self.horizon))
+        active.update(("scope", d) for d in range(len(self._scopes) + 1))
+        keys = self.pool.keys
+        used: set[int] = set()
+        for clause, group in zip(self.cnf.clauses, self.cnf.groups, strict=True):
+            if group in active:
+                for lit in clause:
+                    v = abs(lit)
+                    if keys[v] is not None:
+                        used.add(v)
+        if self.enc.has_ec:
+            fixed = self.g.fixed
+            for f in self.dom.domain("fluent"):
+                if f[0] in self.dom.noninertial:
+                    continue
+                for t in range(self.tmin, self.horizon + 1):
+                    for pred in ("HoldsAt", "ReleasedAt"):
+                        key = (pred, (f, t))
+                        if key not in fixed:
+                            used.add(self.pool.var(key))
+        self._flush()
+        return sorted(used)
+
+    def model(self, shown: list[int] | None = None) -> DecModel:
+        """The model of the last successful solve, decoded (atoms up to the horizon)."""
+        shown = self.shown_vars() if shown is None else shown
+        values = decode(self._encoding(), self.backend.true_vars(), shown).values
+        h = self.horizon
+        values = {k: v for k, v in values.items() if self._latest_time(k) <= h}
+        return DecModel(values, self.tmin, h)
+
+    def _latest_time(self, key: tuple) -> int:
+        """The latest timepoint an atom mentions (Happens(e,t): t+1); -1 for none."""
+        pred, args = key
+        sym = self.dom.symbols.get(pred)
+        if sym is None:
+            return -1
+        times = [a for a, srt in zip(args, sym.arg_sorts, strict=True) if srt == "time"]
+        if not times:
+            return -1
+        return max(times) + (1 if pred == "Happens" else 0)
+
+    def _encoding(self) -> Encoding:
+        return self.enc.encoding()
+
+    def models(self, limit: int = 10) -> tuple[list[DecModel], bool]:
+        """Up to `limit` models (0: all) at the current horizon; (models, exhausted)."""
+        shown = self.shown_vars()
+        out: list[DecModel] = []
+        self.push()
+        try:
+            while True:
+                if limit and len(out) >= limit:
+                    return out, False
+                result = self.solve()
+                if result is None:
+                    return out, False
+                if not result:
+                    return out, True
+                true = self.backend.true_vars()
+                out.append(self.model(shown))
+                block = [-v if v in true else v for v in shown]
+                if not block:
+                    return out, True
+                self.add_clause(block)
+        finally:
+            self.pop()
+
+    def close(self) -> None:
+        self.backend.close()
