@@ -476,7 +476,7 @@ class Grounder:
     def _compile_quant(self, f: ir.FQuant, pol: bool) -> FormFn:
         return self._quant_loop(f, pol).run
 
-    def _quant_loop(self, f: ir.FQuant, pol: bool) -> QuantLoop:
+    def _quant_loop(self, f: ir.FQuant, pol: bool, first: str | None = None) -> QuantLoop:
         universal = (f.kind == "forall") == pol
         variables = list(f.variables)
         body = f.body
@@ -490,7 +490,7 @@ class Grounder:
             Part(self.compile(g, p), ir.free_vars(g) & qnames, _cost_class(g, self), g, p)
             for g, p in pieces
         ]
-        level0, steps = Planner(self).plan(variables, parts, universal)
+        level0, steps = Planner(self).plan(variables, parts, universal, first)
         return QuantLoop(self, level0, steps, universal)
 
     # ------------------------------------------------------------ candidates

@@ -67,8 +67,13 @@ class Planner:
         self.dom: Domain = grounder.dom
 
     def plan(
-        self, variables: list[tuple[str, str]], parts: list[Part], universal: bool
+        self,
+        variables: list[tuple[str, str]],
+        parts: list[Part],
+        universal: bool,
+        first: str | None = None,
     ) -> tuple[list[Part], list[Step]]:
+        """The steps; `first` names a variable to bind before any other."""
         sorts = dict(variables)
         unbound = set(sorts)
         steps: list[Step] = []
@@ -83,7 +88,11 @@ class Planner:
         level0 = [p for p in pending if not p.vars]
         pending = [p for p in pending if p.vars]
         while unbound:
-            step = self._solve_step(pending, unbound, sorts, universal)
+            step = None
+            if first is not None and first in unbound:
+                step = Step("enum", (first,), sorts[first])
+            if step is None:
+                step = self._solve_step(pending, unbound, sorts, universal)
             if step is None:
                 step = self._generator_step(pending, unbound, universal)
             if step is None:
@@ -222,6 +231,7 @@ class QuantLoop:
         self.sink: Callable[..., None] | None = None
         self.window: dict[str, range] | None = None
         self.layered = False
+        self.on_truncated: Callable[[Env], None] | None = None
         # Per depth: (layer, truncated) of the instance so far (see Grounder.max_time).
         self._marks: list[tuple[int, bool]] = [(-1, False)] * (len(steps) + 1)
 
@@ -231,13 +241,15 @@ class QuantLoop:
         sink: Callable[..., None] | None = None,
         layered: bool = False,
         window: dict[str, range] | None = None,
+        on_truncated: Callable[[Env], None] | None = None,
     ) -> GF:
         """The conjunction (disjunction) of all instances.
 
         With a sink, each universal instance is handed to it instead and the result
         is True; with `layered`, the sink also gets the instance's layer and whether
         it was truncated at the horizon (see Grounder.max_time); `window` restricts
-        the values of some variables (an optimisation: the sink filters anyway).
+        the values of some variables; `on_truncated(env)` is told of every instance
+        that was pruned, dropped or built while a part of it lay past the horizon.
         """
         neutral = self.universal
         env = dict(env)
@@ -254,6 +266,7 @@ class QuantLoop:
         self.sink = sink
         self.layered = layered
         self.window = window
+        self.on_truncated = on_truncated
         self._marks[0] = (g.max_time, g.truncated)
         try:
             if self._search(0, env, acc, results) is (not neutral):
@@ -262,6 +275,7 @@ class QuantLoop:
             self.sink = None
             self.window = None
             self.layered = False
+            self.on_truncated = None
         if sink is not None:
             return True
         return mk_and(results) if self.universal else mk_or(results)
@@ -287,14 +301,15 @@ class QuantLoop:
                     out.append(v)
         return out
 
-    def _leaf(self, acc: list[GF], results: list[GF]) -> GF | None:
+    def _leaf(self, acc: list[GF], results: list[GF], env: Env) -> GF | None:
         if self.universal:
             inst = mk_or(acc)
             if self.sink is not None:
                 if inst is not True:
                     if self.layered:
                         layer, truncated = self._marks[len(self.steps)]
-                        self.sink(inst, layer, truncated)
+                        binding = tuple(env[n] for s in self.steps for n in s.names)
+                        self.sink(inst, layer, truncated, binding)
                     else:
                         self.sink(inst)
                 return None
@@ -312,7 +327,7 @@ class QuantLoop:
 
     def _search(self, depth: int, env: Env, acc: list[GF], results: list[GF]) -> GF | None:
         if depth == len(self.steps):
-            return self._leaf(acc, results)
+            return self._leaf(acc, results, env)
         step = self.steps[depth]
         fns = self.step_fns[depth]
         g = self.g
@@ -324,8 +339,12 @@ class QuantLoop:
             try:
                 nxt = self._eval(fns, env, acc)
             except Out:
+                if layered and g.truncated and self.on_truncated is not None:
+                    self.on_truncated(env)
                 continue
             if nxt is None:
+                if layered and g.truncated and self.on_truncated is not None:
+                    self.on_truncated(env)
                 continue
             if layered:
                 marks[depth + 1] = (g.max_time, g.truncated)
@@ -364,6 +383,8 @@ class QuantLoop:
                 if isinstance(t, int) and t + extra > g.tmax:
                     # Not completed yet: the atom lies past the horizon.
                     g.truncated = True
+                    if self.layered and self.on_truncated is not None:
+                        self.on_truncated(env)
                     return
         names = step.names
         unify = self.g._unify

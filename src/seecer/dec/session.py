@@ -98,6 +98,46 @@ def _time_window(f: ir.Formula, dom: Domain) -> tuple[str, int, int] | None:
     return name, min(offsets), max(offsets)
 
 
+def _time_as_data(dom: Domain) -> bool:
+    """Does a constructor or function take a time argument (so sorts grow with time)?"""
+    return any(
+        sym.kind in ("ctor", "function") and "time" in sym.arg_sorts for sym in dom.symbols.values()
+    )
+
+
+def _mentions_time(f: ir.Formula, dom: Domain) -> bool:
+    """Does a formula have any time-sorted argument or quantified time variable?"""
+    if isinstance(f, ir.FAtom):
+        sym = dom.symbols[f.pred]
+        return "time" in sym.arg_sorts or any(_term_time(a, dom) for a in f.args)
+    if isinstance(f, ir.FCmp):
+        return _term_time(f.left, dom) or _term_time(f.right, dom)
+    if isinstance(f, ir.FNot):
+        return _mentions_time(f.operand, dom)
+    if isinstance(f, (ir.FAnd, ir.FOr)):
+        return any(_mentions_time(p, dom) for p in f.parts)
+    if isinstance(f, (ir.FImp, ir.FIff)):
+        return _mentions_time(f.left, dom) or _mentions_time(f.right, dom)
+    if isinstance(f, ir.FQuant):
+        return any(s == "time" for _, s in f.variables) or _mentions_time(f.body, dom)
+    return False
+
+
+def _term_time(t: ir.Term, dom: Domain) -> bool:
+    if isinstance(t, ir.TEnd):
+        return True
+    if isinstance(t, ir.TVar):
+        return t.sort == "time"
+    if isinstance(t, (ir.TCtor, ir.TFunc)):
+        sym = dom.symbols[t.name]
+        return "time" in sym.arg_sorts or any(_term_time(a, dom) for a in t.args)
+    if isinstance(t, ir.TArith):
+        return _term_time(t.left, dom) or _term_time(t.right, dom)
+    if isinstance(t, ir.TNeg):
+        return _term_time(t.operand, dom)
+    return False
+
+
 def _horizon_dependent(f: ir.Formula) -> bool:
     """Does a quantifier below the top-level universal prefix range over time?"""
     body = f
@@ -159,6 +199,13 @@ class Session:
     ) -> None:
         self.dom = domain
         tmin = domain.ranges.get("time", (0, 0))[0]
+        self.backend_kind, self.solver_name = backend, solver
+        # Time as data (a fluent or event with a time argument, e.g. AlarmTime(clock,
+        # time)) makes the sorts themselves grow with the horizon: such a session is
+        # ground again from scratch at each new horizon (sound, not incremental).
+        self.rebuild = _time_as_data(domain)
+        self._log: list[list] = []
+        self._replayable: list[bool] = []
         domain.set_range("time", tmin, tmin)
         self.enc = Encoder(domain)
         self.g = self.enc.g
@@ -174,7 +221,15 @@ class Session:
         self._horizon_done: set[int] = set()
         self._scopes: list[int] = []
         self._sent = 0
-        self._layer_of_sentence: dict[int, tuple[object, int | None, bool]] = {}
+        # Per layered sentence: values of its time variable whose instances had a part
+        # past the horizon when the last layer was built (so are not final yet).
+        self._dirty: dict[int, set] = {}
+        self._loops: dict[int, object] = {}
+        if self.rebuild:
+            self._rebuild(tmin)
+            if horizon is not None:
+                self.set_horizon(horizon)
+            return
         start = _time.perf_counter()
         self.enc.classify()
         if self.enc.has_ec:
@@ -191,10 +246,24 @@ class Session:
     # ------------------------------------------------------------ layers
 
     def _plan_sentence(self, s: Sentence):
+        """How a sentence is ground as the horizon grows.
+
+        - "static": it mentions no timepoint; ground once, in the first layer.
+        - "layered": one top-level time variable v and every time argument `v + c`;
+          instances of layer L have v in [L - max c, L - min c] and are added once,
+          at the first layer where no part of them lies past the horizon.
+        - "horizon": anything else (nested time quantifiers, `End`, `time+offset`);
+          ground again at every horizon, under that horizon's literal.
+        """
         origin = self.enc.register(s)
-        dependent = _horizon_dependent(s.formula)
-        window = None if dependent else _time_window(s.formula, self.dom)
-        return (s, origin, dependent, window)
+        if not _mentions_time(s.formula, self.dom):
+            return (s, origin, "static", None)
+        if _horizon_dependent(s.formula):
+            return (s, origin, "horizon", None)
+        window = _time_window(s.formula, self.dom)
+        if window is None:
+            return (s, origin, "horizon", None)
+        return (s, origin, "layered", window)
 
     def _layer_lit(self, layer: int) -> int:
         lit = self._layer_lits.get(layer)
@@ -213,7 +282,7 @@ class Session:
     def _build_layer(self, layer: int) -> None:
         """Ground the clauses whose latest timepoint is `layer` (once)."""
         start = _time.perf_counter()
-        enc, g, cnf = self.enc, self.g, self.cnf
+        enc, cnf = self.enc, self.cnf
         self.g.set_horizon(layer)
         cnf.guard = [-self._layer_lit(layer)]
         cnf.group = ("layer", layer)
@@ -222,15 +291,12 @@ class Session:
         enc.complete_layer(layer)
         if layer == self.tmin and enc.has_ec:
             enc.releases_at_start()
-        for s, origin, dependent, window in self._plans:
-            if dependent:
-                continue
+        for s, origin, mode, window in self._plans:
             cnf.origin = origin
-            restrict = None
-            if window is not None:
-                name, low, high = window
-                restrict = {name: range(max(self.tmin, layer - high), layer - low + 1)}
-            self._ground_layered(s.formula, layer, restrict)
+            if mode == "static" and layer == self.tmin:
+                self.g.ground_sentence(s.formula, cnf.add)
+            elif mode == "layered":
+                self._ground_layered(s.formula, layer, window, origin)
         cnf.origin = BUILTIN_ORIGIN
         if layer > self.tmin and enc.has_ec:
             enc.dec_axioms_layer(layer)
@@ -242,33 +308,48 @@ class Session:
         self._flush()
         self.stats.ground_seconds += _time.perf_counter() - start
 
-    def _ground_layered(self, f: ir.Formula, layer: int, window) -> None:
-        """Add the instances of f whose latest timepoint is `layer`; truncated ones
-        go under the horizon literal of `layer`."""
+    def _ground_layered(self, f: ir.Formula, layer: int, window, origin: int) -> None:
+        """Add the instances of a layered sentence that become final at `layer`.
+
+        An instance is final at the first layer where nothing of it lies past the
+        horizon; before that, its truncated form goes under the horizon's literal.
+        """
+        name, _low, high = window
+        # v itself is a timepoint (<= layer); its instances are final by layer v + high.
+        values = range(max(self.tmin, layer - max(high, 0)), layer + 1)
         cnf = self.cnf
         layer_guard = [-self._layer_lit(layer)]
         horizon_guard = [-self._horizon_lit(layer)]
+        dirty_before = self._dirty.get(origin, set())
+        dirty: set = set()
+        tmin = self.tmin
 
-        def sink(inst: GF, inst_layer: int, truncated: bool) -> None:
+        def first_time(v: int) -> bool:
+            return layer == max(tmin, v) or v in dirty_before
+
+        def sink(inst: GF, _layer: int, truncated: bool, binding: tuple) -> None:
+            v = binding[0]
             if truncated:
+                dirty.add(v)
                 cnf.guard = horizon_guard
                 cnf.group = ("horizon", layer)
                 cnf.add(inst)
                 cnf.guard = layer_guard
                 cnf.group = ("layer", layer)
-            elif inst_layer == layer or (inst_layer < self.tmin and layer == self.tmin):
+            elif first_time(v):
                 cnf.add(inst)
 
-        g = self.g
-        if isinstance(f, ir.FQuant) and f.kind == "forall":
-            g._quant_loop(f, True).run({}, sink=sink, layered=True, window=window)
-            return
-        g.max_time, g.truncated = -1, False
-        try:
-            inst = g.compile(f, True)({})
-        except Out:
-            return
-        sink(inst, g.max_time, g.truncated)
+        def on_truncated(env) -> None:
+            v = env.get(name)
+            if v is not None:
+                dirty.add(v)
+
+        loop = self._loops.get(origin)
+        if loop is None:
+            loop = self.g._quant_loop(f, True, first=name)
+            self._loops[origin] = loop
+        loop.run({}, sink=sink, layered=True, window={name: values}, on_truncated=on_truncated)
+        self._dirty[origin] = dirty
 
     def _horizon_clauses(self, h: int) -> None:
         """Clauses valid at horizon h only: truncated instances were added while
@@ -280,8 +361,8 @@ class Session:
         cnf = self.cnf
         cnf.guard = [-self._horizon_lit(h)]
         cnf.group = ("horizon", h)
-        for s, origin, dependent, _window in self._plans:
-            if not dependent:
+        for s, origin, mode, _window in self._plans:
+            if mode != "horizon":
                 continue
             cnf.origin = origin
             self.g.ground_sentence(s.formula, cnf.add)
@@ -299,6 +380,34 @@ class Session:
             self.backend.add_clauses(clauses[self._sent :])
             self._sent = len(clauses)
 
+    def _rebuild(self, h: int) -> None:
+        """Ground everything for horizon h from scratch and replay the open scopes."""
+        start = _time.perf_counter()
+        for replayable in self._replayable:
+            if not replayable:
+                raise SeecerError(
+                    "cannot change the horizon inside a scope holding raw clauses "
+                    "(this domain uses time as data, so the session re-grounds)"
+                )
+        self.dom.set_range("time", self.tmin, h)
+        self.enc = Encoder(self.dom)
+        self.enc.encode()
+        self.g, self.pool, self.cnf = self.enc.g, self.enc.pool, self.enc.cnf
+        if getattr(self, "backend", None) is not None:
+            self.backend.close()
+        self.backend = make_backend(self.backend_kind, self.solver_name)
+        self._sent = 0
+        self.horizon = self.built = h
+        self.stats.layers_built += 1
+        logs = self._log
+        self._scopes, self._log, self._replayable = [], [], []
+        self._flush()
+        self.stats.ground_seconds += _time.perf_counter() - start
+        for ops in logs:
+            self.push()
+            for op in ops:
+                op()
+
     def extend(self) -> int:
         """Add one timepoint; returns the new horizon."""
         self.set_horizon(self.horizon + 1)
@@ -308,6 +417,10 @@ class Session:
         """Make h the last timepoint, grounding any layer not built yet."""
         if h < self.tmin:
             raise SeecerError(f"horizon {h} is before the first timepoint {self.tmin}")
+        if self.rebuild:
+            if h != self.horizon:
+                self._rebuild(h)
+            return
         while self.built < h:
             self._build_layer(self.built + 1)
         self._horizon_clauses(h)
@@ -320,6 +433,8 @@ class Session:
         """Open a scope: what is added until `pop` holds only inside it."""
         lit = self.pool.new_aux()
         self._scopes.append(lit)
+        self._log.append([])
+        self._replayable.append(True)
         return len(self._scopes)
 
     def pop(self) -> None:
@@ -327,6 +442,8 @@ class Session:
         if not self._scopes:
             raise SeecerError("pop without push")
         lit = self._scopes.pop()
+        self._log.pop()
+        self._replayable.pop()
         self.backend.add_clause([-lit])
 
     @property
@@ -344,10 +461,16 @@ class Session:
             return known
         return self.pool.var(key)
 
-    def add(self, g: GF) -> None:
-        """Assert a ground formula in the current scope."""
+    def _record(self, op) -> None:
+        if self._log:
+            self._log[-1].append(op)
+
+    def add(self, g: GF, _replayable: bool = False) -> None:
+        """Assert a ground formula (over this session's variables) in the current scope."""
+        if not _replayable and self._replayable:
+            self._replayable[-1] = False
         self.cnf.guard = self._scope_guard()
-        self.cnf.group = ("scope", len(self._scopes))
+        self.cnf.group = ("scope", self._scopes[-1] if self._scopes else 0)
         self.cnf.add(g)
         self.cnf.guard = []
         self.cnf.group = None
@@ -359,8 +482,18 @@ class Session:
     def add_formula(self, f: ir.Formula, polarity: bool = True) -> GF:
         """Ground a closed typed formula at the current horizon and assert it in scope."""
         g = self.ground(f, polarity)
-        self.add(g)
+        self.add(g, _replayable=True)
+        self._record(lambda: self.add_formula(f, polarity))
         return g
+
+    def add_atoms_clause(self, atoms: Sequence[tuple[tuple, bool]]) -> None:
+        """In the current scope: at least one of these (atom key, truth) holds."""
+        lits = []
+        for key, positive in atoms:
+            lit = self.literal(*key)
+            lits.append(lit if positive else neg(lit))
+        self.add(mk_or(lits), _replayable=True)
+        self._record(lambda: self.add_atoms_clause(atoms))
 
     def ground(self, f: ir.Formula, polarity: bool = True) -> GF:
         """Ground a closed typed formula at the current horizon (not asserted)."""
@@ -383,11 +516,14 @@ class Session:
             out.append(lit if e in chosen else neg(lit))
         from seecer.dec.cnf import mk_and
 
-        self.add(mk_and(out))
+        self.add(mk_and(out), _replayable=True)
+        self._record(lambda: self.happens_exactly(t, chosen))
 
     # ------------------------------------------------------------ solving
 
     def assumptions(self) -> list[int]:
+        if self.rebuild:
+            return list(self._scopes)
         lits = [self._layer_lits[layer] for layer in range(self.tmin, self.horizon + 1)]
         lits.append(self._horizon_lit(self.horizon))
         lits.extend(self._scopes)
@@ -407,9 +543,12 @@ class Session:
 
     def shown_vars(self) -> list[int]:
         """Atoms of the active clauses and the state of inertial fluents up to the horizon."""
-        active = {("layer", layer) for layer in range(self.tmin, self.horizon + 1)}
+        active: set = {("layer", layer) for layer in range(self.tmin, self.horizon + 1)}
         active.add(("horizon", self.horizon))
-        active.update(("scope", d) for d in range(len(self._scopes) + 1))
+        active.add(("scope", 0))
+        active.update(("scope", lit) for lit in self._scopes)
+        if self.rebuild:
+            active.add(None)
         keys = self.pool.keys
         used: set[int] = set()
         for clause, group in zip(self.cnf.clauses, self.cnf.groups, strict=True):
