@@ -68,6 +68,56 @@ def _sequence(args: argparse.Namespace) -> int:
     return result.verdict.exit_code
 
 
+def _verify(args: argparse.Namespace) -> int:
+    from seecer.dec.reasoner import load_domain
+    from seecer.verify.binding import Binding
+    from seecer.verify.plan import PlanOptions, PlanVerifier, load_plan
+    from seecer.verify.plan_report import json_report, text_report
+
+    inputs: dict[str, str] = {}
+    for item in args.input:
+        name, sep, spec = item.partition("=")
+        if not sep or not name or not spec:
+            raise SeecerError(f"--input {item!r}: write NAME=SORT or NAME=VALUE")
+        inputs[name] = spec
+    program = load_plan(args.plan)
+    dom = load_domain(args.env, args.include)
+    if "time" in dom.range_spans:
+        print(
+            f"{dom.range_spans['time']}: warning: `range time` ignored: "
+            "the horizon comes from the plan's actions",
+            file=sys.stderr,
+        )
+    options = PlanOptions(
+        entry=args.entry,
+        inputs=inputs,
+        only=args.only or None,
+        all=args.all,
+        max_steps=args.max_steps,
+        max_paths=args.max_paths,
+        max_depth=args.max_depth,
+        timeout=args.timeout,
+        backend=args.backend,
+        solver=args.solver,
+    )
+    verifier = PlanVerifier(program, dom, Binding.load(args.binding), options)
+    result = verifier.run()
+    if result.inconsistency is not None:
+        data = {"verdict": "inconsistent", "inconsistency": result.inconsistency}
+        if args.json:
+            print(json.dumps(data, indent=2))
+        raise SeecerError(
+            f"the environment contradicts the plan's actions at timepoint "
+            f"{result.inconsistency['time']} (actions {result.inconsistency['actions']}): "
+            "every property would hold vacuously; check the model with `seecer sequence`"
+        )
+    if args.json:
+        print(json.dumps(json_report(result), indent=2))
+    else:
+        print(text_report(result))
+    return result.verdict.exit_code
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="seecer",
@@ -144,6 +194,35 @@ def build_parser() -> argparse.ArgumentParser:
         help="PySAT solver name (default: glucose4; CaDiCaL cannot be interrupted by --timeout)",
     )
     seq.set_defaults(func=_sequence)
+    ver = sub.add_parser(
+        "verify",
+        help="verify a CPL plan against a DEC environment by symbolic execution",
+        description="Execute a CRAM Plan Language plan symbolically against a .e environment "
+        "and its safety/goal properties. Exit codes: 0 Safe, 1 Unsafe, 2 bad input or an "
+        "environment inconsistent with the plan, 3 Unknown (a limit was hit).",
+    )
+    ver.add_argument("plan", help="the plan (.lisp)")
+    ver.add_argument("--env", required=True, help="the environment (.e) with the properties")
+    ver.add_argument("--entry", default="main", help="entry function (default: main)")
+    ver.add_argument(
+        "--input",
+        action="append",
+        default=[],
+        metavar="NAME=SORT|VALUE",
+        help="an entry parameter: symbolic over a DEC sort, or a concrete value (repeatable)",
+    )
+    ver.add_argument("--binding", help="TOML file mapping designators and values to DEC symbols")
+    ver.add_argument("-I", dest="include", action="append", default=[], metavar="DIR")
+    ver.add_argument("--only", action="append", default=[], metavar="NAME")
+    ver.add_argument("--all", action="store_true", help="collect every counterexample")
+    ver.add_argument("--json", action="store_true", help="print one JSON object")
+    ver.add_argument("--max-steps", type=int, default=100_000, help="evaluation steps per path")
+    ver.add_argument("--max-paths", type=int, default=10_000, help="paths in total")
+    ver.add_argument("--max-depth", type=int, default=200, help="timepoints per path")
+    ver.add_argument("--timeout", type=float, default=None, metavar="SECONDS")
+    ver.add_argument("--backend", choices=["pysat", "z3"], default="pysat")
+    ver.add_argument("--solver", default="cadical153", help="PySAT solver name")
+    ver.set_defaults(func=_verify)
     return parser
 
 

@@ -507,6 +507,12 @@ class Session:
         self.stats.ground_seconds += _time.perf_counter() - start
         return g
 
+    def lit(self, g: GF) -> int:
+        """A literal implying the ground formula g (for use as an assumption)."""
+        x = self.cnf.lit_pos(g)
+        self._flush()
+        return x
+
     def happens_exactly(self, t: int, events: Iterable[ir.Value]) -> None:
         """In the current scope: at t these events happen and no other does."""
         chosen = set(events)

@@ -1,0 +1,155 @@
+"""The symbolic interpreter: the concrete CPL interpreter with symbolic decision points.
+
+Values the environment returns are symbolic (`SymBool`, `SymChoice`). They flow
+through variables, lists and user functions unchanged; where the plan needs a
+concrete value (a branch, a loop test, a native function, a designator that is
+performed) the `Oracle` decides it, splitting the path on the feasible
+outcomes. A few natives understand symbolic values directly so they do not
+split needlessly (`not`, `null`, `eq`/`eql`/`equal` against a constant, and the
+list functions that only move values around).
+
+This module knows nothing of SAT or DEC: the oracle and the world do.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any, Protocol
+
+from seecer.cpl import core as c
+from seecer.cpl.interp import Env, Interpreter, Performed
+from seecer.cpl.values import DesignatorValue, Pose, Vec3
+from seecer.dec.syntax import Span
+from seecer.symex.values import SymBool, SymChoice, is_symbolic
+
+
+class Oracle(Protocol):
+    def truth(self, value: SymBool, span: Span | None) -> bool: ...
+
+    def choose(self, value: SymChoice, span: Span | None) -> Any: ...
+
+
+class SymWorld(Protocol):
+    def perform(self, designator: dict[str, Any], step: int, span: Span | None) -> Any: ...
+
+    def call_function(self, name: str, args: list[Any], span: Span | None) -> Any: ...
+
+
+NOT_HANDLED = object()
+
+# Natives that only move values around: symbolic arguments pass through.
+_STRUCTURAL = {
+    "LIST",
+    "CONS",
+    "CAR",
+    "CDR",
+    "FIRST",
+    "SECOND",
+    "THIRD",
+    "REST",
+    "LAST",
+    "APPEND",
+    "REVERSE",
+    "LENGTH",
+    "IDENTITY",
+    "ENDP",
+    "LISTP",
+    "CONSP",
+}
+_EQUALITY = {"EQ", "EQL", "EQUAL"}
+
+
+class SymbolicInterpreter(Interpreter):
+    """One run of a plan along the path the oracle's choices determine."""
+
+    def __init__(
+        self, program: c.Program, world: SymWorld, oracle: Oracle, max_steps: int = 100_000
+    ) -> None:
+        super().__init__(program, world, max_steps)  # type: ignore[arg-type]
+        self.oracle = oracle
+        self.sym_world = world
+
+    # ------------------------------------------------------------ concretization
+
+    def concrete(self, value: Any, span: Span | None) -> Any:
+        """A concrete value: symbolic parts are decided by the oracle (deeply)."""
+        if isinstance(value, SymBool):
+            return True if self.oracle.truth(value, span) else None
+        if isinstance(value, SymChoice):
+            return self.oracle.choose(value, span)
+        if isinstance(value, tuple):
+            return tuple(self.concrete(v, span) for v in value)
+        if isinstance(value, DesignatorValue):
+            return DesignatorValue(
+                value.kind, tuple((k, self.concrete(v, span)) for k, v in value.props)
+            )
+        if isinstance(value, Vec3):
+            return Vec3(*(self.concrete(x, span) for x in (value.x, value.y, value.z)))
+        if isinstance(value, Pose):
+            return Pose(
+                self.concrete(value.origin, span),
+                value.orientation,
+                value.frame,
+                value.stamp,
+            )
+        return value
+
+    def _truthy(self, value: Any, span: Span | None) -> bool:
+        if isinstance(value, SymBool):
+            return self.oracle.truth(value, span)
+        if isinstance(value, SymChoice):
+            return True  # a value of a sort is never NIL
+        return value is not None and value is not False
+
+    # ------------------------------------------------------------ overridden forms
+
+    def _if(self, e: c.If, env: Env) -> Any:
+        branch = e.then if self._truthy(self.eval(e.test, env), e.test.span) else e.else_
+        return self.eval(branch, env)
+
+    def _loop(self, e: c.Loop, env: Env) -> Any:
+        while self._truthy(self.eval(e.test, env), e.test.span):
+            self.eval(e.body, env)
+            self.eval(e.step, env)
+        return None
+
+    def apply(self, fn: Any, args: list[Any], span: Span | None) -> Any:
+        name = fn.name if hasattr(fn, "name") and not isinstance(fn, str) else fn
+        if isinstance(name, str) and name not in self.program.functions:
+            handled = self._symbolic_native(name, args)
+            if handled is not NOT_HANDLED:
+                return handled
+            if name not in _STRUCTURAL:
+                args = [self.concrete(a, span) for a in args]
+            value = self.sym_world.call_function(name, args, span)
+            if value is not NOT_HANDLED:
+                return value
+        return super().apply(fn, args, span)
+
+    def _symbolic_native(self, name: str, args: Sequence[Any]) -> Any:
+        if name in ("NOT", "NULL") and len(args) == 1:
+            a = args[0]
+            if isinstance(a, SymBool):
+                return a.negate()
+            if isinstance(a, SymChoice):
+                return None
+        if name in _EQUALITY and len(args) == 2:
+            a, b = args
+            if isinstance(b, SymChoice) and not is_symbolic(a):
+                a, b = b, a
+            if isinstance(a, SymChoice) and not is_symbolic(b):
+                return a.condition(b)
+        return NOT_HANDLED
+
+    def _perform(self, e: c.Perform, env: Env) -> Any:
+        desig = self.concrete(self.eval(e.designator, env), e.span)
+        if not isinstance(desig, DesignatorValue):
+            from seecer.cpl.errors import CplError
+            from seecer.cpl.values import lisp_text
+
+            raise CplError(f"PERFORM of a non-designator {lisp_text(desig)}", e.span)
+        plain = desig.to_plain()
+        step = self.clock
+        self.trace.performs.append(Performed(plain, step))
+        self.clock += 1
+        return self.sym_world.perform(plain, step, e.span)

@@ -1,0 +1,546 @@
+"""Plan verification: symbolic execution of a CPL plan against a DEC environment.
+
+Every `perform` at plan step t becomes `Happens(E, t)` (nothing else happens at
+t), the horizon grows to t+1 in one incremental `Session`, and the safety
+properties are checked over 0..t+1; at the end of a path the goals are checked
+with End = the last timepoint. Branches on symbolic values are decided by the
+solver: each side is followed only if path condition & environment have a model.
+
+The session's scopes mirror the current path: one scope per decision and per
+timepoint. A new run replays the shared prefix of the previous one without
+touching the solver, pops back to where it diverges, and continues from there.
+"""
+
+from __future__ import annotations
+
+import time as _time
+from dataclasses import dataclass, field
+from typing import Any
+
+from seecer.cpl.errors import CplError, StepLimit
+from seecer.cpl.expand import expand_program
+from seecer.cpl.reader import read_file
+from seecer.dec import ir
+from seecer.dec.cnf import GF, mk_or
+from seecer.dec.domain import Domain, Sentence
+from seecer.dec.model import DecModel
+from seecer.dec.session import Session
+from seecer.errors import SeecerError
+from seecer.symex.engine import NOT_HANDLED, SymbolicInterpreter
+from seecer.symex.search import Decider, Exploration, Limits, PathEnd, PathRecord, explore
+from seecer.symex.values import SymBool, SymChoice
+from seecer.verify.binding import Binding, Mapper
+from seecer.verify.counterexample import Counterexample, Violation, evaluate, find_instance
+from seecer.verify.properties import select_properties
+from seecer.verify.sequence import Verdict
+
+
+@dataclass
+class PlanOptions:
+    entry: str = "main"
+    inputs: dict[str, str] = field(default_factory=dict)
+    only: list[str] | None = None
+    all: bool = False
+    max_steps: int = 100_000
+    max_paths: int = 10_000
+    max_depth: int = 200
+    timeout: float | None = None
+    backend: str = "pysat"
+    solver: str = "cadical153"
+
+
+@dataclass
+class PathStep:
+    """One decision on a path: where, what was decided."""
+
+    file: str
+    line: int
+    column: int
+    what: str
+
+    def to_json(self) -> dict:
+        return {"file": self.file, "line": self.line, "column": self.column, "outcome": self.what}
+
+
+@dataclass
+class PlanCounterexample:
+    counterexample: Counterexample
+    inputs: dict[str, str]
+    path: list[PathStep]
+    actions: dict[int, list[str]]
+
+    def to_json(self) -> dict:
+        data = self.counterexample.to_json()
+        data["inputs"] = self.inputs
+        data["path"] = [p.to_json() for p in self.path]
+        data["actions"] = {str(t): a for t, a in sorted(self.actions.items())}
+        return data
+
+
+@dataclass
+class PlanResult:
+    verdict: Verdict
+    exploration: Exploration
+    counterexamples: list[PlanCounterexample]
+    properties: list[Sentence]
+    reasons: list[str]
+    solver_calls: int
+    ground_seconds: float
+    solve_seconds: float
+    total_seconds: float
+    inconsistency: Any = None
+
+    @property
+    def paths(self) -> int:
+        return self.exploration.paths
+
+    @property
+    def counterexample(self) -> PlanCounterexample | None:
+        return self.counterexamples[0] if self.counterexamples else None
+
+
+class _Stop(Exception):
+    def __init__(self, end: PathEnd, detail: Any = None) -> None:
+        self.end = end
+        self.detail = detail
+
+
+class _Replay:
+    """The session's scope stack as a list of operations shared between runs."""
+
+    def __init__(self, session: Session) -> None:
+        self.session = session
+        self.applied: list[tuple] = []
+        self.horizons: list[int] = []
+        self.pos = 0
+
+    def start(self) -> None:
+        self.pos = 0
+
+    def op(self, key: tuple, apply, horizon_after: int | None = None) -> None:
+        s = self.session
+        if self.pos < len(self.applied) and self.applied[self.pos] == key:
+            self.pos += 1
+            return
+        self.sync()
+        s.push()
+        apply()
+        self.applied.append(key)
+        self.horizons.append(horizon_after if horizon_after is not None else self.horizon())
+        self.pos += 1
+
+    def horizon(self) -> int:
+        return self.horizons[self.pos - 1] if self.pos else self.session.tmin
+
+    def sync(self) -> None:
+        """Drop the scopes of the previous run beyond the current position."""
+        s = self.session
+        while len(self.applied) > self.pos:
+            s.pop()
+            self.applied.pop()
+            self.horizons.pop()
+        if s.horizon != self.horizon():
+            s.set_horizon(self.horizon())
+
+
+class PlanVerifier:
+    """Everything one `seecer verify` run needs, built once."""
+
+    def __init__(
+        self, program, dom: Domain, binding: Binding, options: PlanOptions, domain_path: str = ""
+    ) -> None:
+        self.program = program
+        self.dom = dom
+        self.options = options
+        self.mapper = Mapper(dom, binding)
+        self.properties = select_properties(dom, options.only)
+        self.safety = [p for p in self.properties if p.kind == "safety"]
+        self.goals = [p for p in self.properties if p.kind == "goal"]
+        if "time" in dom.ranges:
+            dom.set_range("time", dom.ranges["time"][0], dom.ranges["time"][0])
+        else:
+            dom.set_range("time", 0, 0)
+        self._drop_happens_completion()
+        self.session = Session(dom, backend=options.backend, solver=options.solver)
+        self.replay = _Replay(self.session)
+        self.returnval = dom.symbols.get("ReturnVal")
+        self._viol_cache: dict[tuple, GF] = {}
+        self.counterexamples: list[PlanCounterexample] = []
+        self.reasons: list[str] = []
+        self.inconsistency: Any = None
+        self.domain_path = domain_path
+        self._check_entry()
+
+    # ------------------------------------------------------------ set-up
+
+    def _drop_happens_completion(self) -> None:
+        """The plan decides what happens; an environment's `completion Happens` would
+        make every event false, so it is set aside (as `seecer sequence` does)."""
+        self.dom.completions = [c for c in self.dom.completions if c.pred != "Happens"]
+
+    def _check_entry(self) -> None:
+        name = self.options.entry.upper()
+        fn = self.program.functions.get(name)
+        if fn is None:
+            raise SeecerError(f"the plan has no function {self.options.entry} (use --entry)")
+        params = fn.params
+        given = {k.upper(): v for k, v in self.options.inputs.items()}
+        for p in params.required:
+            if p not in given:
+                raise SeecerError(
+                    f"entry function {self.options.entry} needs --input {p.lower()}=SORT or VALUE",
+                    fn.span,
+                )
+        for k in given:
+            if k not in params.required and k not in [n for n, _ in params.optional]:
+                raise SeecerError(
+                    f"--input {k.lower()}: {self.options.entry} has no such parameter"
+                )
+
+    def _inputs(self) -> list[Any]:
+        fn = self.program.functions[self.options.entry.upper()]
+        given = {k.upper(): v for k, v in self.options.inputs.items()}
+        names = list(fn.params.required) + [n for n, _ in fn.params.optional if n in given]
+        return [self._input_value(n, given[n]) for n in names]
+
+    def _input_value(self, name: str, spec: str) -> Any:
+        dom = self.dom
+        if spec in dom.sorts:
+            values = dom.domain(spec)
+            if not values:
+                raise SeecerError(f"--input {name.lower()}={spec}: the sort has no values")
+            return SymChoice(
+                spec,
+                tuple((self.mapper.to_plan(v), ("const", True)) for v in values),
+                f"input {name.lower()}",
+            )
+        try:
+            return int(spec)
+        except ValueError:
+            pass
+        from seecer.verify.binding import camel
+
+        const = spec if spec in dom.constants else camel(spec)
+        if const not in dom.constants:
+            raise SeecerError(f"--input {name.lower()}={spec}: neither a sort nor a constant")
+        return self.mapper.to_plan(const)
+
+    # ------------------------------------------------------------ the search
+
+    def run(self) -> PlanResult:
+        start = _time.perf_counter()
+        self._initial_check()
+        limits = Limits(self.options.max_paths, self.options.timeout)
+
+        def stop(record: PathRecord) -> bool:
+            if record.end is PathEnd.INCONSISTENT:
+                return True
+            return record.end is PathEnd.VIOLATED and not self.options.all
+
+        exploration = explore(self._run_path, limits, stop)
+        total = _time.perf_counter() - start
+        verdict = self._verdict(exploration)
+        st = self.session.stats
+        return PlanResult(
+            verdict,
+            exploration,
+            self.counterexamples,
+            self.properties,
+            self.reasons,
+            st.solver_calls,
+            st.ground_seconds,
+            st.solve_seconds,
+            total,
+            self.inconsistency,
+        )
+
+    def _verdict(self, ex: Exploration) -> Verdict:
+        if self.counterexamples:
+            return Verdict.UNSAFE
+        reasons = self.reasons
+        if not ex.complete:
+            reasons.append(ex.stop_reason)
+        for end, why in (
+            (PathEnd.CUT, "paths cut by a limit"),
+            (PathEnd.UNKNOWN, "solver calls without an answer"),
+        ):
+            n = ex.count(end)
+            if n:
+                reasons.append(f"{n} {why}")
+        if reasons:
+            return Verdict.UNKNOWN
+        if ex.paths == 0:
+            self.reasons.append("no feasible path")
+            return Verdict.UNKNOWN
+        return Verdict.SAFE
+
+    def _initial_check(self) -> None:
+        s = self.session
+        if s.solve() is False:
+            raise SeecerError(
+                "the environment has no model at timepoint 0: it contradicts itself "
+                "(run `seecer dec` on it to see an unsatisfiable core)"
+            )
+        self._check(self.safety, "safety", [])
+
+    def _run_path(self, decider: Decider) -> tuple[PathEnd, Any]:
+        self.replay.start()
+        self.decider = decider
+        self.actions: dict[int, list[tuple]] = {}
+        self.pending: tuple[int, list[tuple]] | None = None
+        world = _World(self)
+        interp = SymbolicInterpreter(self.program, world, _Oracle(self), self.options.max_steps)
+        try:
+            trace = interp.run(self.options.entry, self._inputs())
+            self._commit()
+            self._check(self.goals, "goal", decider.taken)
+        except _Stop as stop:
+            return stop.end, stop.detail
+        except StepLimit as exc:
+            self.reasons.append(f"a path exceeded --max-steps ({exc.message})")
+            return PathEnd.CUT, None
+        return PathEnd.DONE, trace
+
+    # ------------------------------------------------------------ timepoints
+
+    def perform(self, plain: dict, step: int, span) -> Any:
+        where = f"{span}" if span is not None else "perform"
+        try:
+            event = self.mapper.event_for(plain, f"{where}: perform")
+        except SeecerError as exc:
+            raise SeecerError(exc.message, span) from None
+        if self.pending is not None and self.pending[0] == step:
+            self.pending[1].append(event)
+        else:
+            if self.pending is not None and step <= self.pending[0]:
+                raise CplError("a perform inside PAR after a decision on a sibling", span)
+            self._commit()
+            if step >= self.options.max_depth:
+                raise _Stop(PathEnd.CUT, None) from None
+            self.pending = (step, [event])
+        return self._return_value(step)
+
+    def _return_value(self, step: int) -> Any:
+        rv = self.returnval
+        t = step + 1
+        if rv is None or rv.kind != "ctor" or rv.sort != "fluent":
+            return True
+        if not rv.arg_sorts:
+            return SymBool.atom(("HoldsAt", (("ReturnVal",), t)), f"ReturnVal at {t}")
+        if len(rv.arg_sorts) == 1:
+            sort = rv.arg_sorts[0]
+            return SymChoice(
+                sort,
+                tuple(
+                    (self.mapper.to_plan(v), ("atom", ("HoldsAt", (("ReturnVal", v), t))))
+                    for v in self.dom.domain(sort)
+                ),
+                f"ReturnVal at {t}",
+            )
+        raise SeecerError("ReturnVal may take at most one argument")
+
+    def _commit(self) -> None:
+        """Close the pending timepoint: its events happen, nothing else; check safety."""
+        if self.pending is None:
+            return
+        step, events = self.pending
+        self.pending = None
+        self.actions[step] = list(events)
+        chosen = tuple(sorted(events, key=repr))
+        s = self.session
+
+        def apply() -> None:
+            s.set_horizon(step + 1)
+            s.happens_exactly(step, chosen)
+
+        self.replay.op(("time", step, chosen), apply, horizon_after=step + 1)
+        self.replay.sync()
+        result = s.solve()
+        if result is False:
+            self._inconsistent(step)
+        if result is None:
+            raise _Stop(PathEnd.UNKNOWN)
+        self._check(self.safety, "safety", self.decider.taken)
+
+    def _inconsistent(self, step: int) -> None:
+        self.inconsistency = {
+            "time": step,
+            "actions": {
+                str(t): [ir.format_value(e) for e in evs] for t, evs in sorted(self.actions.items())
+            },
+            "path": [p.to_json() for p in self._path(self.decider.taken)],
+        }
+        raise _Stop(PathEnd.INCONSISTENT, self.inconsistency)
+
+    # ------------------------------------------------------------ properties
+
+    def _violation(self, prop: Sentence) -> GF:
+        key = (prop.name, self.session.horizon)
+        g = self._viol_cache.get(key)
+        if g is None:
+            g = self.session.ground(prop.formula, False)
+            self._viol_cache[key] = g
+        return g
+
+    def _check(self, props: list[Sentence], kind: str, taken) -> None:
+        if not props:
+            return
+        self.replay.sync()
+        s = self.session
+        viols = {p.name: self._violation(p) for p in props}
+        any_viol = mk_or(viols.values())
+        if any_viol is False:
+            return
+        lit = s.lit(any_viol)
+        result = s.solve([lit])
+        if result is None:
+            raise _Stop(PathEnd.UNKNOWN)
+        if not result:
+            return
+        true = s.backend.true_vars()
+        model = s.model()
+        violations: list[Violation] = []
+        for p in props:
+            if evaluate(viols[p.name], true):
+                v = find_instance(self.dom, s.g, p, true, s.horizon)
+                if v is None:
+                    v = Violation(p.name or "?", p.kind, {}, s.horizon, p)
+                violations.append(v)
+        cx = PlanCounterexample(
+            Counterexample(model, violations),
+            self._inputs_text(model, taken),
+            self._path(taken),
+            {t: [ir.format_value(e) for e in evs] for t, evs in sorted(self.actions.items())},
+        )
+        self.counterexamples.append(cx)
+        raise _Stop(PathEnd.VIOLATED, cx)
+
+    def _inputs_text(self, model: DecModel, taken) -> dict[str, str]:
+        out = {}
+        for d in taken:
+            if d.label.startswith("input "):
+                out[d.label[len("input ") :]] = d.text
+        return out
+
+    def _path(self, taken) -> list[PathStep]:
+        steps = []
+        for d in taken:
+            span = d.span
+            steps.append(
+                PathStep(
+                    span.file if span else "?",
+                    span.line if span else 0,
+                    span.column if span else 0,
+                    f"{d.label}: {d.text}",
+                )
+            )
+        return steps
+
+    # ------------------------------------------------------------ decisions
+
+    def truth(self, value: SymBool, span) -> bool:
+        self._commit()
+        options = [True, False]
+        cond = {True: value, False: value.negate()}
+
+        def feasible(opt: bool) -> bool | None:
+            return self._feasible(cond[opt])
+
+        i = self.decider.choose(
+            value.origin or "branch", options, feasible, span, lambda o: "true" if o else "false"
+        )
+        chosen = options[i]
+        self._assume(cond[chosen])
+        return chosen
+
+    def choose(self, value: SymChoice, span) -> Any:
+        self._commit()
+        options = [v for v, _ in value.options]
+        conds = {v: SymBool(e, value.origin) for v, e in value.options}
+
+        def feasible(opt) -> bool | None:
+            return self._feasible(conds[opt])
+
+        label = value.origin or f"value of sort {value.sort}"
+        i = self.decider.choose(label, options, feasible, span, _show_plan_value)
+        chosen = options[i]
+        self._assume(conds[chosen])
+        return chosen
+
+    def _feasible(self, cond: SymBool) -> bool | None:
+        if cond.expr == ("const", True):
+            return True
+        if cond.expr == ("const", False):
+            return False
+        self.replay.sync()
+        s = self.session
+        g = cond.build(s)
+        if g is True:
+            return True
+        if g is False:
+            return False
+        return s.solve([s.lit(g)])
+
+    def _assume(self, cond: SymBool) -> None:
+        if cond.expr == ("const", True):
+            return
+        s = self.session
+        self.replay.op(("assume", cond.expr), lambda: s.add(cond.build(s)))
+
+    def call_function(self, name: str, args: list[Any], span) -> Any:
+        fb = self.mapper.function_for(name)
+        if fb is None:
+            return NOT_HANDLED
+        from seecer.cpl.forms import Keyword
+
+        if not any(isinstance(a, Keyword) for a in args):
+            return NOT_HANDLED
+        try:
+            return self.mapper.call_function(fb, args, f"({name.lower()} ...)")
+        except SeecerError as exc:
+            raise SeecerError(exc.message, span) from None
+
+
+def _show_plan_value(v: Any) -> str:
+    from seecer.cpl.values import lisp_text
+
+    return lisp_text(v)
+
+
+class _World:
+    def __init__(self, verifier: PlanVerifier) -> None:
+        self.v = verifier
+
+    def perform(self, designator: dict, step: int, span) -> Any:
+        return self.v.perform(designator, step, span)
+
+    def call_function(self, name: str, args: list[Any], span) -> Any:
+        return self.v.call_function(name, args, span)
+
+
+class _Oracle:
+    def __init__(self, verifier: PlanVerifier) -> None:
+        self.v = verifier
+
+    def truth(self, value: SymBool, span) -> bool:
+        return self.v.truth(value, span)
+
+    def choose(self, value: SymChoice, span) -> Any:
+        return self.v.choose(value, span)
+
+
+def load_plan(path: str):
+    """Read and expand a CPL plan file (located errors on bad input)."""
+    return expand_program(read_file(path))
+
+
+def verify_plan(
+    plan_path: str,
+    dom: Domain,
+    binding: Binding | None = None,
+    options: PlanOptions | None = None,
+) -> PlanResult:
+    """Verify the plan in `plan_path` against a loaded environment."""
+    program = load_plan(plan_path)
+    verifier = PlanVerifier(program, dom, binding or Binding(), options or PlanOptions())
+    return verifier.run()
