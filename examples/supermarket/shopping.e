@@ -8,3 +8,6 @@ object Dove, Heitmann
 
 ; The articles start on the shelf (the table is empty).
 [object,place] HoldsAt(At(object,place),0) -> !IsTable(place).
+
+; No shelf rows are assigned here (AllInAssignedRow is for Shelf Filling).
+[object,row] !AssignedRow(object,row).

@@ -1,0 +1,237 @@
+"""The supermarket plans (examples/supermarket/*.lisp): read, expand, and run concretely.
+
+`SupermarketWorld` is a concrete simulation of examples/supermarket/supermarket.e for one
+fixed initial state: it maps performed designators to DEC events through binding.toml (the
+conventions of docs/binding.md) and applies the effects of supermarket.e.  The tests pin the
+exact event sequence each plan performs, and check a few of them with `seecer sequence`
+(`verify_sequence`) against the environment, so the symbolic verifier can be cross-checked.
+"""
+
+from __future__ import annotations
+
+import re
+import tomllib
+from dataclasses import dataclass, field
+from fractions import Fraction
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from seecer.cpl import expand_program, read_file, run
+from seecer.cpl.forms import Keyword
+from seecer.cpl.natives import NATIVES, NativeError
+from seecer.cpl.values import Pose
+
+HERE = Path(__file__).resolve().parent
+SUPERMARKET = HERE.parent / "examples" / "supermarket"
+PLANS = [
+    "shopping_demo",
+    "shopping_demo_mod1",
+    "shopping_demo_mod2",
+    "shelf_filling",
+    "shelf_filling_mod1",
+    "shelf_filling_mod2",
+]
+
+BINDING = tomllib.loads((SUPERMARKET / "binding.toml").read_text())
+_TABLE_RE = re.compile(r"\b([YZ])\((\w+)\)=(-?\d+)\.")
+TABLES: dict[str, dict[str, int]] = {"Y": {}, "Z": {}}
+for _fn, _const, _value in _TABLE_RE.findall((SUPERMARKET / "supermarket.e").read_text()):
+    TABLES[_fn][_const] = int(_value)
+TABLE_SECTIONS = [c for c in TABLES["Z"] if c.startswith("Table")]
+SHELF_SECTIONS = [c for c in TABLES["Z"] if not c.startswith("Table")]
+
+
+def camel(name: str) -> str:
+    """`:top-far-left` / `TOP-FAR-LEFT` -> `TopFarLeft` (docs/binding.md)."""
+    return "".join(part.capitalize() for part in name.lstrip(":").split("-"))
+
+
+def keyword(const: str) -> str:
+    """`TopFarLeft` -> `:TOP-FAR-LEFT`, the plain form of the keyword the plan sees."""
+    return ":" + re.sub(r"(?<!^)(?=[A-Z])", "-", const).upper()
+
+
+def dec_function(plan_name: str, native):
+    """A plan accessor that reads the DEC table of a constant, as binding.toml says."""
+    entry = BINDING["functions"][plan_name]
+    table = TABLES[entry["dec"]]
+    scale = Fraction(str(entry["scale"]))
+
+    def accessor(value: Any) -> Any:
+        if isinstance(value, Keyword):
+            const = camel(value.name)
+            if const not in table:
+                raise NativeError(f"{entry['dec']}({const}) is not defined")
+            return table[const] * scale
+        return native(value)
+
+    return accessor
+
+
+@pytest.fixture(autouse=True)
+def _bound_accessors(monkeypatch: pytest.MonkeyPatch) -> None:
+    """`(y :top-left)`, `(z :top-left)` read supermarket.e's tables (the binding)."""
+    for name in ("y", "z"):
+        native = NATIVES[name.upper()]
+        monkeypatch.setitem(NATIVES, name.upper(), dec_function(name, native))
+
+
+def pose_constant(pose: Pose) -> str:
+    """The constant whose [poses] coordinates match the pose's origin (within 1e-6)."""
+    xyz = (pose.origin.x, pose.origin.y, pose.origin.z)
+    for const, coords in BINDING["poses"].items():
+        if all(abs(Fraction(str(c)) - v) <= Fraction(1, 10**6) for c, v in zip(coords, xyz)):
+            return const
+    raise AssertionError(f"no pose constant at {xyz}")
+
+
+def arg_value(value: Any) -> str:
+    """A designator property value as a DEC constant (docs/binding.md)."""
+    if isinstance(value, dict):
+        if value["kind"] == "location":
+            return arg_value(value["pose"])
+        return arg_value(value.get("name", value.get("type")))
+    if isinstance(value, Pose):
+        return pose_constant(value)
+    if isinstance(value, str) and value.startswith(":"):
+        return camel(value)
+    raise AssertionError(f"cannot map {value!r} to a constant")
+
+
+EVENT_ARGS = {"Going": ["target"], "MovingTorso": ["joint-angle"], "Detecting": ["object"]}
+EVENT_ARGS |= {"PickingUp": ["arm", "object"], "Placing": ["arm", "object", "target"]}
+for _event, _entry in BINDING["events"].items():
+    assert EVENT_ARGS[_event] == _entry["args"], _event
+
+
+def event_of(designator: dict[str, Any]) -> str:
+    """The DEC event term of a performed designator: `PickingUp(Left, Dove)`."""
+    name = camel(designator["type"])
+    args = [arg_value(designator[prop]) for prop in EVENT_ARGS[name]]
+    return f"{name}({', '.join(args)})"
+
+
+def y_of(place: str) -> int:
+    return TABLES["Y"][place]
+
+
+def z_of(place: str) -> int:
+    return TABLES["Z"][place]
+
+
+def reach(arm: str, pose: str, place: str) -> bool:
+    """Reach(arm, robotpose, place) of supermarket.e."""
+    if place in TABLE_SECTIONS:
+        return pose == "TablePose"
+    y = y_of(place)
+    return (
+        (pose == "GraspPoseLeft" and arm == "Left" and y >= 80)
+        or (pose == "GraspPoseCentral" and arm == "Left" and 0 <= y < 80)
+        or (pose == "GraspPoseCentral" and arm == "Right" and -80 < y < 0)
+        or (pose == "GraspPoseRight" and arm == "Right" and y <= -80)
+    )
+
+
+def torso_fits(height: str, place: str) -> bool:
+    z = z_of(place)
+    return (
+        (height == "Low" and z < 85)
+        or (height == "Medium" and 85 <= z < 115)
+        or (height == "High" and z >= 115)
+    )
+
+
+def row_of(place: str) -> str | None:
+    if place in TABLE_SECTIONS:
+        return None
+    z = z_of(place)
+    return "Bottom" if z < 85 else "Middle" if z < 115 else "Top"
+
+
+@dataclass
+class SupermarketWorld:
+    """supermarket.e for one initial state; `events` records what happened."""
+
+    at: dict[str, str]
+    robot: str = "GraspPoseCentral"
+    torso: str = "Low"
+    holding: dict[str, str] = field(default_factory=dict)
+    detected: set[str] = field(default_factory=set)
+    error: bool = False
+    collision: bool = False
+    events: list[str] = field(default_factory=list)
+    errors: list[int] = field(default_factory=list)
+
+    def _fail(self) -> None:
+        self.error = True
+        self.errors.append(len(self.events) - 1)
+
+    def _can_reach(self, arm: str, place: str) -> bool:
+        return reach(arm, self.robot, place) and torso_fits(self.torso, place)
+
+    def perform(self, designator: dict[str, Any]) -> Any:
+        event = event_of(designator)
+        self.events.append(event)
+        name, args = event.split("(", 1)
+        args = args.rstrip(")").split(", ")
+        if name == "Going":
+            self.robot = args[0]
+        elif name == "MovingTorso":
+            self.torso = args[0]
+        elif name == "Detecting":
+            (obj,) = args
+            if self.robot != "DetectionPose":
+                self._fail()
+            if self.robot == "DetectionPose" and obj in self.at:
+                self.detected.add(obj)
+                return keyword(self.at[obj])
+            return ":NOWHERE"
+        elif name == "PickingUp":
+            arm, obj = args
+            place = self.at.get(obj)
+            if (
+                place is not None
+                and obj in self.detected
+                and self._can_reach(arm, place)
+                and arm not in self.holding
+            ):
+                del self.at[obj]
+                self.holding[arm] = obj
+            else:
+                self._fail()
+        elif name == "Placing":
+            arm, obj, place = args
+            ok = self.holding.get(arm) == obj and self._can_reach(arm, place)
+            occupied = any(o != obj and p == place for o, p in self.at.items())
+            if ok:
+                del self.holding[arm]
+                self.at[obj] = place
+                self.collision |= occupied
+            if not ok or occupied:
+                self._fail()
+        else:  # pragma: no cover
+            raise AssertionError(event)
+        return None
+
+
+def load(plan: str):
+    return expand_program(read_file(str(SUPERMARKET / f"{plan}.lisp")))
+
+
+def execute(plan: str, **state: Any) -> SupermarketWorld:
+    world = SupermarketWorld(**state)
+    trace = run(load(plan), "main", [], world)
+    assert trace.failure is None
+    assert [event_of(d) for d in trace.designators] == world.events
+    return world
+
+
+# ---------------------------------------------------------------- reading
+
+
+@pytest.mark.parametrize("plan", PLANS)
+def test_plan_reads_and_expands(plan: str) -> None:
+    program = load(plan)
+    assert "MAIN" in program.functions

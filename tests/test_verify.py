@@ -1,0 +1,127 @@
+"""`seecer verify` on the vacuum plans: exact verdicts, paths, counterexamples, and the
+differential oracle (concrete runs from every initial state) agreeing."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+from plan_oracle import oracle
+
+from seecer.cli import main
+from seecer.verify.sequence import Verdict
+
+ROOT = Path(__file__).resolve().parents[1]
+VAC = ROOT / "examples" / "vacuum"
+ENV = VAC / "vacuum_plan.e"
+
+PLANS = {
+    "vacuum.lisp": ("safe", 4, None),
+    "vacuum_mutant_blind.lisp": ("unsafe", None, "NoCleanWhenClean"),
+    "vacuum_mutant_inverted.lisp": ("unsafe", None, None),
+    "vacuum_mutant_no_second_clean.lisp": ("unsafe", None, "AllClean"),
+}
+
+
+def verify_json(capsys, *args: str) -> tuple[int, dict]:
+    code = main(["verify", *args, "--json"])
+    return code, json.loads(capsys.readouterr().out)
+
+
+@pytest.mark.parametrize("plan", sorted(PLANS))
+def test_vacuum_plans(capsys, plan: str) -> None:
+    verdict, paths, prop = PLANS[plan]
+    code, data = verify_json(capsys, str(VAC / plan), "--env", str(ENV))
+    assert data["verdict"] == verdict
+    assert code == {"safe": 0, "unsafe": 1}[verdict]
+    if paths is not None:
+        assert data["paths"] == paths
+    if verdict == "safe":
+        assert data["counterexample"] is None
+    else:
+        cx = data["counterexample"]
+        assert cx is not None
+        names = {v["property"] for v in cx["violations"]}
+        if prop is not None:
+            assert prop in names
+
+
+def test_blind_cleaning_counterexample_contents(capsys) -> None:
+    code, data = verify_json(
+        capsys,
+        str(VAC / "vacuum_mutant_blind.lisp"),
+        "--env",
+        str(ENV),
+        "--only",
+        "NoCleanWhenClean",
+    )
+    assert code == 1
+    cx = data["counterexample"]
+    (v,) = cx["violations"]
+    assert v["property"] == "NoCleanWhenClean" and v["time"] == 1 and v["instance"]["room"] == 1
+    assert "Dirty(1)" not in cx["initial_state"]
+    assert cx["actions"] == {"0": ["Left()"], "1": ["Clean()"]}
+
+
+def test_all_collects_every_failing_path(capsys) -> None:
+    code, data = verify_json(
+        capsys, str(VAC / "vacuum_mutant_inverted.lisp"), "--env", str(ENV), "--all"
+    )
+    assert code == 1
+    props = {v["property"] for cx in data["counterexamples"] for v in cx["violations"]}
+    assert props == {"AllClean", "NoCleanWhenClean"}
+    # Each path ends at its first violation: (dirty, dirty) leaves both rooms dirty;
+    # (dirty, clean) and (clean, -) clean a clean room.
+    assert len(data["counterexamples"]) == 3
+
+
+def test_only_goal_on_the_safe_plan(capsys) -> None:
+    code, data = verify_json(
+        capsys, str(VAC / "vacuum.lisp"), "--env", str(ENV), "--only", "AllClean"
+    )
+    assert (code, data["verdict"], data["paths"]) == (0, "safe", 4)
+
+
+def test_limits_give_unknown_never_safe(capsys) -> None:
+    code, data = verify_json(
+        capsys, str(VAC / "vacuum.lisp"), "--env", str(ENV), "--max-paths", "2"
+    )
+    assert (code, data["verdict"]) == (3, "unknown")
+    assert any("path limit" in r for r in data["reasons"])
+    code, data = verify_json(
+        capsys, str(VAC / "vacuum.lisp"), "--env", str(ENV), "--max-depth", "3"
+    )
+    assert (code, data["verdict"]) == (3, "unknown")
+
+
+@pytest.mark.parametrize("plan", sorted(PLANS))
+def test_differential_oracle_agrees(capsys, plan: str) -> None:
+    runs = oracle(VAC / plan, ENV)
+    concrete_unsafe = any(r.verdict is Verdict.UNSAFE for r in runs)
+    code, data = verify_json(capsys, str(VAC / plan), "--env", str(ENV))
+    assert (data["verdict"] == "unsafe") == concrete_unsafe
+    if concrete_unsafe:
+        # The symbolic counterexample's initial state really fails concretely.
+        cx = data["counterexample"]
+        init = frozenset(cx["initial_state"])
+        failing = [r for r in runs if r.initial == init]
+        assert failing and failing[0].verdict is Verdict.UNSAFE
+        assert {v["property"] for v in cx["violations"]} <= set(failing[0].failing)
+
+
+def test_bad_inputs_are_located(tmp_path: Path, capsys) -> None:
+    plan = tmp_path / "p.lisp"
+    plan.write_text("(defun main ()\n  (exe:perform (desig:an action (type fly))))\n")
+    assert main(["verify", str(plan), "--env", str(ENV)]) == 2
+    err = capsys.readouterr().err
+    assert "p.lisp:2:3" in err and "Fly" in err
+    plan.write_text("(defun main ()\n  (frobnicate 1))\n")
+    assert main(["verify", str(plan), "--env", str(ENV)]) == 2
+    assert "p.lisp:2:3" in capsys.readouterr().err
+    plan.write_text("(defun main ()\n  (print x))\n")
+    assert main(["verify", str(plan), "--env", str(ENV)]) == 2
+    assert "p.lisp:2:10" in capsys.readouterr().err
+    plan.write_text("(defun main (\n")
+    assert main(["verify", str(plan), "--env", str(ENV)]) == 2
+    assert "p.lisp:1:" in capsys.readouterr().err
