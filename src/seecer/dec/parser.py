@@ -212,7 +212,8 @@ def _slice_lines(src: _Source, line: int, col: int, end_line: int, end_col: int)
 def _lark() -> Lark:
     """The LALR formula parser, built once."""
     grammar = (Path(__file__).parent / "grammar.lark").read_text(encoding="utf-8")
-    return Lark(grammar, parser="lalr", maybe_placeholders=True)
+    # cache=True stores the built tables in the temp directory: start-up in ms.
+    return Lark(grammar, parser="lalr", maybe_placeholders=True, cache=True)
 
 
 def parse_formula(

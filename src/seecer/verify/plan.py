@@ -57,9 +57,16 @@ class PathStep:
     line: int
     column: int
     what: str
+    source: str = ""
 
     def to_json(self) -> dict:
-        return {"file": self.file, "line": self.line, "column": self.column, "outcome": self.what}
+        return {
+            "file": self.file,
+            "line": self.line,
+            "column": self.column,
+            "outcome": self.what,
+            "source": self.source,
+        }
 
 
 @dataclass
@@ -432,6 +439,7 @@ class PlanVerifier:
                     span.line if span else 0,
                     span.column if span else 0,
                     f"{d.label}: {d.text}",
+                    _source_line(span),
                 )
             )
         return steps
@@ -499,6 +507,24 @@ class PlanVerifier:
             return self.mapper.call_function(fb, args, f"({name.lower()} ...)")
         except SeecerError as exc:
             raise SeecerError(exc.message, span) from None
+
+
+_LINES: dict[str, list[str]] = {}
+
+
+def _source_line(span) -> str:
+    """The text of the plan line a decision was made on (for reports)."""
+    if span is None:
+        return ""
+    lines = _LINES.get(span.file)
+    if lines is None:
+        try:
+            with open(span.file) as fh:
+                lines = fh.read().splitlines()
+        except OSError:
+            lines = []
+        _LINES[span.file] = lines
+    return lines[span.line - 1].strip() if 0 < span.line <= len(lines) else ""
 
 
 def _show_plan_value(v: Any) -> str:

@@ -20,6 +20,8 @@ def _counterexample_lines(k: int, cx: PlanCounterexample) -> list[str]:
         out.append("  path through the plan:")
         for step in cx.path:
             out.append(f"    {step.file}:{step.line}:{step.column}: {step.what}")
+            if step.source:
+                out.append(f"      {step.source}")
     out.append(
         "  actions: " + "; ".join(f"{t}: {', '.join(evs)}" for t, evs in sorted(cx.actions.items()))
         if cx.actions
