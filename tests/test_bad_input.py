@@ -202,10 +202,6 @@ def test_undeclared_parent_sort_is_reported(tmp_path, capsys):
     assert "undeclared sort 'nosuch'" in err
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="undeclared parent sort is located at the statement start, not at the sort name",
-)
 def test_undeclared_parent_sort_points_at_the_name(tmp_path, capsys):
     line = "sort a: nosuch"
     path, err = bad(tmp_path, capsys, line + "\n")
@@ -224,10 +220,6 @@ def test_undeclared_sort_in_second_argument(tmp_path, capsys):
     assert_located(err, path, BODY, col_of(line, "nosuch"), "undeclared sort 'nosuch'")
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="undeclared function result sort is located at the statement start, not at the name",
-)
 def test_undeclared_function_result_sort_points_at_the_name(tmp_path, capsys):
     line = "function G(agent): nosuch"
     path, err = bad(tmp_path, capsys, line + "\n")
@@ -250,7 +242,6 @@ def test_second_variable_of_undeclared_sort(tmp_path, capsys):
     assert_located(err, path, BODY, col_of(line, "thing2"), "undeclared sort 'thing'")
 
 
-@pytest.mark.xfail(strict=True, reason="`range` of an undeclared sort is silently accepted")
 def test_range_of_undeclared_sort(tmp_path, capsys):
     line = "range nosuch 0 3"
     path, err = bad(tmp_path, capsys, line + "\n")
@@ -258,9 +249,6 @@ def test_range_of_undeclared_sort(tmp_path, capsys):
     assert "undeclared" in err
 
 
-@pytest.mark.xfail(
-    strict=True, reason="`range` of a non-integer sort is silently accepted (and ignored)"
-)
 def test_range_of_non_integer_sort(tmp_path, capsys):
     path, err = bad(tmp_path, capsys, "range agent 0 3\n")
     assert_located(err, path, BODY, 1, "'agent'")
@@ -428,10 +416,6 @@ def test_free_variable_outside_its_quantifier(tmp_path, capsys):
 # ---------------------------------------------------------------- missing ranges
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="missing range of a quantified integer sort is reported without a location",
-)
 def test_missing_range_of_quantified_integer_sort(tmp_path, capsys):
     body = "sort level: integer\n[level] level > 0 -> Tall(James).\n"
     path, err = bad(tmp_path, capsys, body)
@@ -454,7 +438,6 @@ def test_missing_time_range_is_bad_input(tmp_path, capsys):
     assert "range time 0 N" in err
 
 
-@pytest.mark.xfail(strict=True, reason="a missing `range time` is reported without a location")
 def test_missing_time_range_is_located(tmp_path, capsys):
     prelude = PRELUDE.replace("range time 0 1\n", "")
     path, err = bad(tmp_path, capsys, "HoldsAt(Awake(James),0).\n", prelude=prelude)
@@ -572,9 +555,6 @@ def test_function_given_two_values(tmp_path, capsys):
     assert "two values: 3 and 4" in err
 
 
-@pytest.mark.xfail(
-    strict=True, reason="the two-values message shows a Python tuple: Height('James',)"
-)
 def test_function_given_two_values_shows_the_term(tmp_path, capsys):
     path, err = bad(tmp_path, capsys, "Height(James)=3.\nHeight(James)=4.\n")
     assert_located(err, path, BODY + 1, 1, "Height(James)")
@@ -629,11 +609,6 @@ def test_unknown_option_is_not_an_error(tmp_path, capsys):
     assert "1 model" in out
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="the unknown-option warning is recorded in Domain.warnings but the CLI "
-    "silences warnings and never prints it",
-)
 def test_unknown_option_warns_on_stderr(tmp_path, capsys):
     path = write(tmp_path, PRELUDE + "option frobnicate on\n")
     rc, _out, err = run_main(capsys, path)
@@ -663,11 +638,6 @@ def test_positions_after_labels_comments_and_line_breaks(tmp_path, capsys, body,
 # ---------------------------------------------------------------- large valid input
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="a sentence of 1000 conjuncts is valid but gives 'internal error: RecursionError' "
-    "(exit 70): the formula transformer/checker recurse once per binary operator",
-)
 def test_long_conjunction_is_not_an_internal_error(tmp_path, capsys):
     path = write(tmp_path, PRELUDE + " & ".join(["Tall(James)"] * 1000) + ".\n")
     rc, out, err = run_main(capsys, path)

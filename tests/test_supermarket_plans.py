@@ -22,6 +22,8 @@ from seecer.cpl import expand_program, read_file, run
 from seecer.cpl.forms import Keyword
 from seecer.cpl.natives import NATIVES, NativeError
 from seecer.cpl.values import Pose
+from seecer.dec.reasoner import load_domain
+from seecer.verify.sequence import Verdict, verify_sequence
 
 HERE = Path(__file__).resolve().parent
 SUPERMARKET = HERE.parent / "examples" / "supermarket"
@@ -82,7 +84,10 @@ def pose_constant(pose: Pose) -> str:
     """The constant whose [poses] coordinates match the pose's origin (within 1e-6)."""
     xyz = (pose.origin.x, pose.origin.y, pose.origin.z)
     for const, coords in BINDING["poses"].items():
-        if all(abs(Fraction(str(c)) - v) <= Fraction(1, 10**6) for c, v in zip(coords, xyz)):
+        if all(
+            abs(Fraction(str(c)) - v) <= Fraction(1, 10**6)
+            for c, v in zip(coords, xyz, strict=True)
+        ):
             return const
     raise AssertionError(f"no pose constant at {xyz}")
 
@@ -235,3 +240,172 @@ def execute(plan: str, **state: Any) -> SupermarketWorld:
 def test_plan_reads_and_expands(plan: str) -> None:
     program = load(plan)
     assert "MAIN" in program.functions
+
+
+# ---------------------------------------------------------------- concrete runs
+
+STATES = SUPERMARKET / "states"
+SHOPPING_PROPS = ["NoError", "IntendedEffects", "NoCollision", "AllOnTable"]
+FILLING_PROPS = ["NoError", "IntendedEffects", "NoCollision", "AllInAssignedRow"]
+
+# states/shopping_a.e
+SHOPPING_A = {"Dove": "BottomFarRight", "Heitmann": "TopLeft"}
+# states/shopping_b.e
+SHOPPING_B = {"Dove": "BottomLeft", "Heitmann": "TopFarLeft"}
+# states/shelf_filling_a.e
+FILLING_A = {"Dove": "MiddleFarLeft", "Heitmann": "TopFarLeft", "Denkmit": "TopLeft"}
+# states/shelf_filling_b.e
+FILLING_B = {"Dove": "TableA", "Heitmann": "TopFarLeft", "Denkmit": "BottomRight"}
+
+DETECT_TWO = ["Going(DetectionPose)", "Detecting(Dove)", "Detecting(Heitmann)"]
+DETECT_THREE = [*DETECT_TWO, "Detecting(Denkmit)"]
+
+
+def carry(arm: str, obj: str, grasp: list[str], pick: str, place: str, table: str) -> list[str]:
+    """The events of the Shopping Demo's move-object."""
+    return [
+        "Going(GraspPoseCentral)",
+        *[f"Going({p})" for p in grasp],
+        f"MovingTorso({pick})",
+        f"PickingUp({arm}, {obj})",
+        "Going(TablePose)",
+        f"MovingTorso({place})",
+        f"Placing({arm}, {obj}, {table})",
+    ]
+
+
+def shelve(arm: str, obj: str, src: tuple[str, str], dst: tuple[str, str], target: str):
+    """The events of Shelf Filling's move-object: (pose, torso) to pick and to place."""
+    return [
+        f"Going({src[0]})",
+        f"MovingTorso({src[1]})",
+        f"PickingUp({arm}, {obj})",
+        f"Going({dst[0]})",
+        f"MovingTorso({dst[1]})",
+        f"Placing({arm}, {obj}, {target})",
+    ]
+
+
+def sequence(state_file: str, events: list[str], only: list[str]):
+    result = verify_sequence(load_domain(str(STATES / state_file)), events, only=only)
+    return result.verdict, sorted(p.name for p in result.properties if p.status == "fails")
+
+
+def test_shopping_demo() -> None:
+    world = execute("shopping_demo", at=dict(SHOPPING_A))
+    # detected articles come back reversed (push): Heitmann first
+    assert world.events == [
+        *DETECT_TWO,
+        *carry("Left", "Heitmann", [], "High", "Low", "TableA"),
+        *carry("Right", "Dove", ["GraspPoseRight"], "Low", "Low", "TableB"),
+    ]
+    assert world.at == {"Heitmann": "TableA", "Dove": "TableB"}
+    assert not world.error
+    assert sequence("shopping_a.e", world.events, SHOPPING_PROPS) == (Verdict.SAFE, [])
+
+
+def test_shopping_demo_far_left() -> None:
+    world = execute("shopping_demo", at=dict(SHOPPING_B))
+    assert world.events == [
+        *DETECT_TWO,
+        *carry("Left", "Heitmann", ["GraspPoseLeft"], "High", "Low", "TableA"),
+        *carry("Left", "Dove", [], "Low", "Low", "TableB"),
+    ]
+    assert not world.error and set(world.at.values()) == {"TableA", "TableB"}
+
+
+def test_shopping_demo_mod1() -> None:
+    world = execute("shopping_demo_mod1", at=dict(SHOPPING_B))
+    # Heitmann (far left): left arm from the central pose; Dove: left arm from the left pose
+    assert world.events == [
+        *DETECT_TWO,
+        *carry("Left", "Heitmann", [], "High", "Low", "TableA"),
+        *carry("Left", "Dove", ["GraspPoseLeft"], "Low", "Low", "TableB"),
+    ]
+    assert world.at == SHOPPING_B
+    assert world.errors == [5, 8, 12, 15]  # both picks and both placements fail
+    expected = (Verdict.UNSAFE, ["AllOnTable", "IntendedEffects", "NoError"])
+    assert sequence("shopping_b.e", world.events, SHOPPING_PROPS) == expected
+    # far-right articles are still picked correctly
+    right = execute("shopping_demo_mod1", at={"Dove": "TopFarRight", "Heitmann": "BottomFarRight"})
+    assert not right.error and set(right.at.values()) == {"TableA", "TableB"}
+
+
+def test_shopping_demo_mod2() -> None:
+    world = execute("shopping_demo_mod2", at=dict(SHOPPING_B))
+    assert world.events == ["Detecting(Dove)", "Detecting(Heitmann)"]
+    assert world.at == SHOPPING_B and world.errors == [0, 1]
+    expected = (Verdict.UNSAFE, ["AllOnTable", "IntendedEffects", "NoError"])
+    assert sequence("shopping_b.e", world.events, SHOPPING_PROPS) == expected
+    # from the detection pose it works
+    lucky = execute("shopping_demo_mod2", at=dict(SHOPPING_B), robot="DetectionPose")
+    assert not lucky.error and set(lucky.at.values()) == {"TableA", "TableB"}
+
+
+SHELVE_HEITMANN = shelve(
+    "Left", "Heitmann", ("GraspPoseLeft", "High"), ("GraspPoseCentral", "Medium"), "MiddleLeft"
+)
+SHELVE_DENKMIT = shelve(
+    "Left", "Denkmit", ("GraspPoseCentral", "High"), ("GraspPoseLeft", "Low"), "BottomFarLeft"
+)
+
+
+def test_shelf_filling() -> None:
+    world = execute("shelf_filling", at=dict(FILLING_A))
+    # Dove (Top) waits: the top row's left half is full until Heitmann and Denkmit leave
+    assert world.events == [
+        *DETECT_THREE,
+        *SHELVE_HEITMANN,
+        *SHELVE_DENKMIT,
+        *shelve(
+            "Left", "Dove", ("GraspPoseLeft", "Medium"), ("GraspPoseLeft", "High"), "TopFarLeft"
+        ),
+    ]
+    assert world.at == {"Dove": "TopFarLeft", "Heitmann": "MiddleLeft", "Denkmit": "BottomFarLeft"}
+    assert not world.error
+    assert sequence("shelf_filling_a.e", world.events, FILLING_PROPS) == (Verdict.SAFE, [])
+
+
+def test_shelf_filling_from_the_table() -> None:
+    world = execute("shelf_filling", at=dict(FILLING_B))
+    # Denkmit is already in its row; Dove is taken from the table to a free top section
+    assert world.events == [
+        *DETECT_THREE,
+        *shelve("Left", "Dove", ("TablePose", "Low"), ("GraspPoseCentral", "High"), "TopLeft"),
+        *shelve(
+            "Left",
+            "Heitmann",
+            ("GraspPoseLeft", "High"),
+            ("GraspPoseLeft", "Medium"),
+            "MiddleFarLeft",
+        ),
+    ]
+    assert not world.error and not world.collision
+    assert sequence("shelf_filling_b.e", world.events, FILLING_PROPS) == (Verdict.SAFE, [])
+
+
+def test_shelf_filling_mod1() -> None:
+    world = execute("shelf_filling_mod1", at=dict(FILLING_A))
+    assert world.events == [*DETECT_THREE, *SHELVE_HEITMANN, *SHELVE_DENKMIT]
+    assert world.at["Dove"] == "MiddleFarLeft" and not world.error
+    expected = (Verdict.UNSAFE, ["AllInAssignedRow"])
+    assert sequence("shelf_filling_a.e", world.events, FILLING_PROPS) == expected
+
+
+def test_shelf_filling_mod2() -> None:
+    world = execute("shelf_filling_mod2", at=dict(FILLING_B))
+    # Dove goes onto Heitmann (TopFarLeft), then Heitmann is moved away
+    assert world.events == [
+        *DETECT_THREE,
+        *shelve("Left", "Dove", ("TablePose", "Low"), ("GraspPoseLeft", "High"), "TopFarLeft"),
+        *shelve(
+            "Left",
+            "Heitmann",
+            ("GraspPoseLeft", "High"),
+            ("GraspPoseLeft", "Medium"),
+            "MiddleFarLeft",
+        ),
+    ]
+    assert world.collision and world.errors == [9]
+    expected = (Verdict.UNSAFE, ["NoCollision", "NoError"])
+    assert sequence("shelf_filling_b.e", world.events, FILLING_PROPS) == expected

@@ -28,6 +28,8 @@ def _dec(args: argparse.Namespace) -> int:
     if args.models < 0:
         raise SeecerError("--models must be 0 (all) or a positive number")
     dom = load_domain(args.file, args.include)
+    for note in dom.warnings:
+        print(note, file=sys.stderr)
     if dom.properties:
         print(
             f"note: {len(dom.properties)} safety/goal propert"
@@ -227,8 +229,34 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    """Run a command in a thread with a large stack: long formulas nest deeply."""
+    import threading
+
+    result: list[int] = [EXIT_INTERNAL]
+    old_limit = sys.getrecursionlimit()
+    old_size = threading.stack_size()
+
+    def target() -> None:
+        result[0] = _main(argv)
+
+    try:
+        threading.stack_size(512 * 1024 * 1024)
+        sys.setrecursionlimit(max(old_limit, 200_000))
+        worker = threading.Thread(target=target, name="seecer")
+        worker.start()
+        worker.join()
+    finally:
+        threading.stack_size(old_size)
+        sys.setrecursionlimit(old_limit)
+    return result[0]
+
+
+def _main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
-    args = parser.parse_args(argv)
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:
+        return int(exc.code or 0)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         try:

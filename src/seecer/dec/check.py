@@ -86,8 +86,11 @@ def _record_function_value(dom: Domain, f: ir.Formula) -> bool:
         table = dom.function_tables.setdefault(fn.name, {})
         old = table.get(args)
         if old is not None and old != value:
+            shown = ", ".join(ir.format_value(a) for a in args)
             raise DecSemanticError(
-                f"function {fn.name}{args} given two values: {old!r} and {value!r}", f.span
+                f"function {fn.name}({shown}) given two values: "
+                f"{ir.format_value(old)} and {ir.format_value(value)}",
+                f.span,
             )
         table[args] = value
         return True

@@ -120,6 +120,10 @@ class Domain:
 
     def _declare(self, stmt: st.Statement) -> None:
         if isinstance(stmt, st.SortDecl):
+            if stmt.parent is not None and stmt.parent not in self.sorts:
+                raise DecSemanticError(
+                    f"undeclared sort '{stmt.parent}'", stmt.parent_span or stmt.span
+                )
             for name in stmt.names:
                 self._declare_sort(name, stmt.parent, stmt.reified, stmt.span)
         elif isinstance(stmt, st.SymbolDecl):
@@ -127,6 +131,14 @@ class Domain:
         elif isinstance(stmt, st.ConstantDecl):
             self._declare_constants(stmt)
         elif isinstance(stmt, st.RangeDecl):
+            if stmt.sort not in self.sorts:
+                raise DecSemanticError(f"range of undeclared sort '{stmt.sort}'", stmt.span)
+            if not self.is_integer_sort(stmt.sort):
+                raise DecSemanticError(
+                    f"range of sort '{stmt.sort}', which is not an integer sort "
+                    f"(declare it with `sort {stmt.sort}: integer`)",
+                    stmt.span,
+                )
             if stmt.low > stmt.high:
                 raise DecSemanticError(
                     f"empty range for sort '{stmt.sort}': {stmt.low} > {stmt.high}", stmt.span
@@ -181,7 +193,7 @@ class Domain:
             sym = Symbol(stmt.name, "predicate", "boolean", stmt.arg_sorts, stmt.span)
         else:
             assert stmt.result is not None
-            self._require_sort(stmt.result, stmt.span)
+            self._require_sort(stmt.result, stmt.result_span or stmt.span)
             sym = Symbol(stmt.name, "function", stmt.result, stmt.arg_sorts, stmt.span)
         self._add_symbol(sym)
 
@@ -274,7 +286,9 @@ class Domain:
 
     def time_range(self) -> tuple[int, int]:
         if "time" not in self.ranges:
-            raise DecSemanticError("missing range for sort 'time' (add: range time 0 N)")
+            info = self.sorts.get("time")
+            where = st.Span(self.files[0], 1, 1) if self.files else (info.span if info else None)
+            raise DecSemanticError("missing range for sort 'time' (add: range time 0 N)", where)
         return self.ranges["time"]
 
     def domain(self, sort: str) -> tuple:
@@ -285,7 +299,11 @@ class Domain:
         if self.is_integer_sort(sort):
             rng = self.ranges.get(sort)
             if rng is None:
-                raise DecSemanticError(f"missing range for integer sort '{sort}'")
+                info = self.sorts.get(sort)
+                raise DecSemanticError(
+                    f"missing range for integer sort '{sort}' (add: range {sort} LOW HIGH)",
+                    info.span if info else None,
+                )
             values: tuple = tuple(range(rng[0], rng[1] + 1))
         elif self.is_reified(sort):
             vals: list = []

@@ -484,9 +484,15 @@ def _parse_sort(cur: _Line, reified: bool) -> SortDecl:
         if cur.next().text != "sort":
             raise cur.error(tok, "'sort'")
     names = _lower_list(cur, "a sort name")
-    parent = cur.expect("lower", "a sort name").text if cur.accept(":") else None
+    parent_tok = cur.expect("lower", "a sort name") if cur.accept(":") else None
     cur.end()
-    return SortDecl(names, parent, reified, cur.start)
+    return SortDecl(
+        names,
+        parent_tok.text if parent_tok else None,
+        reified,
+        cur.start,
+        parent_tok.span if parent_tok else None,
+    )
 
 
 def _parse_symbol(cur: _Line, kind: str) -> SymbolDecl:
@@ -494,11 +500,13 @@ def _parse_symbol(cur: _Line, kind: str) -> SymbolDecl:
     name = cur.expect("upper", f"a {kind} name (uppercase)").text
     sorts, spans = _sort_args(cur)
     result = None
+    result_span = None
     if kind == "function":
         cur.expect_punct(":")
-        result = cur.expect("lower", "the result sort").text
+        tok = cur.expect("lower", "the result sort")
+        result, result_span = tok.text, tok.span
     cur.end()
-    return SymbolDecl(kind, name, sorts, result, cur.start, spans)
+    return SymbolDecl(kind, name, sorts, result, cur.start, spans, result_span)
 
 
 def _sort_args(cur: _Line) -> tuple[tuple[str, ...], tuple[Span, ...]]:

@@ -153,6 +153,7 @@ class SortDecl:
     parent: str | None
     reified: bool
     span: Span
+    parent_span: Span | None = field(default=None, compare=False)
 
 
 @dataclass(frozen=True)
@@ -169,6 +170,7 @@ class SymbolDecl:
     result: str | None
     span: Span
     arg_spans: tuple[Span, ...] = ()
+    result_span: Span | None = field(default=None, compare=False)
 
 
 @dataclass(frozen=True)
