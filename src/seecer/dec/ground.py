@@ -104,6 +104,10 @@ class Grounder:
         # For predicates whose completion has been applied: the atoms that may be true.
         self.completed_candidates: dict[str, list[tuple]] = {}
         self._head_cache: dict[tuple, list[tuple]] = {}
+        self._pair_index: dict[str, dict[tuple, list[Definition]]] = {}
+        # Generator indices shared by every quantifier loop: (pred, filter positions,
+        # binder positions) -> (version, index).
+        self.gen_indices: dict[tuple, tuple[object, dict]] = {}
         # Horizon bookkeeping for incremental grounding: the latest timepoint an
         # instance mentions (its layer; Happens(e,t) counts as t+1), and whether a
         # part of it was dropped because it lay past the current horizon.
@@ -116,16 +120,40 @@ class Grounder:
         by_key = self.definitions.setdefault(d.pred, {})
         key = _head_key(d.head[0]) if d.head else None
         by_key.setdefault(key, []).append(d)
+        self._pair_index.pop(d.pred, None)
 
     def candidates(self, pred: str, args: tuple) -> list[Definition]:
-        by_key = self.definitions.get(pred)
-        if not by_key:
+        """The definitions whose head may match args, by their first two arguments."""
+        index = self._pair_index.get(pred)
+        if index is None:
+            index = {}
+            for group in self.definitions.get(pred, {}).values():
+                for d in group:
+                    k0 = _head_key(d.head[0]) if d.head else None
+                    k1 = _head_key(d.head[1]) if len(d.head) > 1 else None
+                    index.setdefault((k0, k1), []).append(d)
+            self._pair_index[pred] = index
+        if not index:
             return []
-        out = by_key.get(None, [])
-        if args:
-            keyed = by_key.get(_value_key(args[0]))
-            if keyed:
-                out = out + keyed if out else keyed
+        k0 = _value_key(args[0]) if args else None
+        k1 = _value_key(args[1]) if len(args) > 1 else None
+        out: list[Definition] = []
+        for key in ((k0, k1), (k0, None), (None, k1), (None, None)):
+            found = index.get(key)
+            if found:
+                out.extend(found)
+        if k0 is None or k1 is None:
+            # Unkeyed arguments: every definition with a matching known key may apply.
+            out = [
+                d
+                for group in index.values()
+                for d in group
+                if (k0 is None or _head_key(d.head[0]) in (None, k0))
+                and (k1 is None or len(d.head) < 2 or _head_key(d.head[1]) in (None, k1))
+            ]
+        if len(out) > 1:
+            unique = {d.index: d for d in out}
+            out = [unique[i] for i in sorted(unique)]
         return out
 
     def defined_value(self, pred: str, args: tuple) -> GF:
@@ -526,7 +554,7 @@ class Grounder:
         return None
 
     def _head_instances(self, pred: str) -> list[tuple]:
-        out: set[tuple] = set()
+        out: dict[tuple, None] = {}
         for group in self.definitions.get(pred, {}).values():
             for d in group:
                 head_vars: frozenset[str] = frozenset()
@@ -539,10 +567,10 @@ class Grounder:
                 for combo in itertools.product(*domains):
                     env = dict(zip(names, combo, strict=True))
                     try:
-                        out.add(tuple(fn(env) for fn in fns))
+                        out[tuple(fn(env) for fn in fns)] = None
                     except Out:
                         continue
-        return sorted(out, key=repr)
+        return list(out)
 
     def ground_sentence(self, f: ir.Formula, sink: Callable[[GF], None]) -> None:
         """Hand each top-level instance of a closed formula to sink (dropped ones vanish)."""

@@ -402,12 +402,19 @@ class QuantLoop:
 
     def _index(self, step: Step) -> dict:
         version, candidates = self.g.candidates_of(step.pred)
-        if step.index is None or step.version != version:
-            index: dict = {}
-            fpos = [i for i, _ in step.filters]
+        if step.index is not None and step.version == version:
+            return step.index
+        fpos = tuple(i for i, _ in step.filters)
+        shared_key = (step.pred, fpos, step.binders)
+        shared = self.g.gen_indices.get(shared_key)
+        if shared is not None and shared[0] == version:
+            index = shared[1]
+        else:
+            index = {}
             for args in candidates:
                 key = tuple(args[i] for i in fpos)
                 index.setdefault(key, []).append(tuple(args[i] for i in step.binders))
-            step.index = index
-            step.version = version
-        return step.index
+            self.g.gen_indices[shared_key] = (version, index)
+        step.index = index
+        step.version = version
+        return index

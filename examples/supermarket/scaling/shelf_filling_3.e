@@ -1,0 +1,11 @@
+; Shelf Filling scaling point: 3 objects anywhere (see ../shelf_filling.e).
+; Plan: shelf_filling_3.lisp; binding: binding.toml (this directory).
+
+load ../supermarket.e
+
+object Dove, Heitmann, Denkmit
+
+AssignedRow(Dove,Top).
+AssignedRow(Heitmann,Middle).
+AssignedRow(Denkmit,Bottom).
+completion AssignedRow

@@ -1,0 +1,12 @@
+; Shelf Filling scaling point: 4 objects anywhere (see ../shelf_filling.e).
+; Plan: shelf_filling_4.lisp; binding: binding.toml (this directory).
+
+load ../supermarket.e
+
+object Dove, Heitmann, Denkmit, Milk
+
+AssignedRow(Dove,Top).
+AssignedRow(Heitmann,Middle).
+AssignedRow(Denkmit,Bottom).
+AssignedRow(Milk,Top).
+completion AssignedRow

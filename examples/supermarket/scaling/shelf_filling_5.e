@@ -1,0 +1,13 @@
+; Shelf Filling scaling point: 5 objects anywhere (see ../shelf_filling.e).
+; Plan: shelf_filling_5.lisp; binding: binding.toml (this directory).
+
+load ../supermarket.e
+
+object Dove, Heitmann, Denkmit, Milk, Cereal
+
+AssignedRow(Dove,Top).
+AssignedRow(Heitmann,Middle).
+AssignedRow(Denkmit,Bottom).
+AssignedRow(Milk,Top).
+AssignedRow(Cereal,Middle).
+completion AssignedRow

@@ -1,0 +1,9 @@
+; Shopping Demo scaling point: 3 articles on the shelf (see ../shopping.e).
+; Plan: shopping_demo_3.lisp; binding: binding.toml (this directory).
+
+load ../supermarket.e
+
+object Dove, Heitmann, Denkmit
+
+[object,place] HoldsAt(At(object,place),0) -> !IsTable(place).
+[object,row] !AssignedRow(object,row).

@@ -1,0 +1,13 @@
+; Shopping Demo scaling point: 5 articles on the shelf (see ../shopping.e).
+; Plan: shopping_demo_5.lisp; binding: binding.toml (this directory).
+
+load ../supermarket.e
+
+object Dove, Heitmann, Denkmit, Milk, Cereal
+
+; more table sections for more articles
+tablesection TableE
+Y(TableE)=80. Z(TableE)=75.
+
+[object,place] HoldsAt(At(object,place),0) -> !IsTable(place).
+[object,row] !AssignedRow(object,row).

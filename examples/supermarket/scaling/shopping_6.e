@@ -1,0 +1,14 @@
+; Shopping Demo scaling point: 6 articles on the shelf (see ../shopping.e).
+; Plan: shopping_demo_6.lisp; binding: binding.toml (this directory).
+
+load ../supermarket.e
+
+object Dove, Heitmann, Denkmit, Milk, Cereal, Juice
+
+; more table sections for more articles
+tablesection TableE, TableF
+Y(TableE)=80. Z(TableE)=75.
+Y(TableF)=95. Z(TableF)=75.
+
+[object,place] HoldsAt(At(object,place),0) -> !IsTable(place).
+[object,row] !AssignedRow(object,row).
