@@ -19,6 +19,7 @@ from seecer.verify.sequence import Verdict, verify_sequence
 HERE = Path(__file__).resolve().parent
 SUPERMARKET = HERE.parent / "examples" / "supermarket"
 SCENARIOS = sorted(p.name for p in SUPERMARKET.glob("*.e") if p.name != "supermarket.e")
+SCENARIOS += sorted(f"{p.parent.name}/{p.name}" for p in SUPERMARKET.glob("*/*.e"))
 
 SHOPPING_PROPS = ["NoError", "IntendedEffects", "NoCollision", "AllOnTable"]
 FILLING_PROPS = ["NoError", "IntendedEffects", "NoCollision", "AllInAssignedRow"]
@@ -26,7 +27,7 @@ FILLING_PROPS = ["NoError", "IntendedEffects", "NoCollision", "AllInAssignedRow"
 
 def scenario(tmp_path: Path, base: str, *lines: str) -> str:
     """A file that loads a scenario and adds sentences (e.g. a fixed initial state)."""
-    path = tmp_path / f"test_{base}"
+    path = tmp_path / f"test_{base.replace('/', '_')}"
     text = f"load {SUPERMARKET / base}\n" + "".join(line + "\n" for line in lines)
     path.write_text(text)
     return str(path)

@@ -39,8 +39,13 @@ PLANS = [
 BINDING = tomllib.loads((SUPERMARKET / "binding.toml").read_text())
 _TABLE_RE = re.compile(r"\b([YZ])\((\w+)\)=(-?\d+)\.")
 TABLES: dict[str, dict[str, int]] = {"Y": {}, "Z": {}}
-for _fn, _const, _value in _TABLE_RE.findall((SUPERMARKET / "supermarket.e").read_text()):
-    TABLES[_fn][_const] = int(_value)
+# supermarket.e, plus the table sections TableE, TableF of the scaling scenarios
+for _file in ("supermarket.e", "scaling/shopping_6.e"):
+    for _fn, _const, _value in _TABLE_RE.findall((SUPERMARKET / _file).read_text()):
+        TABLES[_fn][_const] = int(_value)
+# binding.toml's poses, plus those of TableE, TableF (scaling/binding.toml)
+POSES = tomllib.loads((SUPERMARKET / "scaling" / "binding.toml").read_text())["poses"]
+assert BINDING["poses"].items() <= POSES.items()
 TABLE_SECTIONS = [c for c in TABLES["Z"] if c.startswith("Table")]
 SHELF_SECTIONS = [c for c in TABLES["Z"] if not c.startswith("Table")]
 
@@ -83,7 +88,7 @@ def _bound_accessors(monkeypatch: pytest.MonkeyPatch) -> None:
 def pose_constant(pose: Pose) -> str:
     """The constant whose [poses] coordinates match the pose's origin (within 1e-6)."""
     xyz = (pose.origin.x, pose.origin.y, pose.origin.z)
-    for const, coords in BINDING["poses"].items():
+    for const, coords in POSES.items():
         if all(
             abs(Fraction(str(c)) - v) <= Fraction(1, 10**6)
             for c, v in zip(coords, xyz, strict=True)
@@ -236,7 +241,10 @@ def execute(plan: str, **state: Any) -> SupermarketWorld:
 # ---------------------------------------------------------------- reading
 
 
-@pytest.mark.parametrize("plan", PLANS)
+SCALING = sorted(f"scaling/{p.stem}" for p in (SUPERMARKET / "scaling").glob("*.lisp"))
+
+
+@pytest.mark.parametrize("plan", PLANS + SCALING)
 def test_plan_reads_and_expands(plan: str) -> None:
     program = load(plan)
     assert "MAIN" in program.functions
@@ -409,3 +417,15 @@ def test_shelf_filling_mod2() -> None:
     assert world.collision and world.errors == [9]
     expected = (Verdict.UNSAFE, ["NoCollision", "NoError"])
     assert sequence("shelf_filling_b.e", world.events, FILLING_PROPS) == expected
+
+
+@pytest.mark.parametrize("n", [3, 4, 5, 6])
+def test_shopping_demo_scaling(n: int) -> None:
+    """The generated n-article plans carry every article to the table."""
+    shelf = ["TopFarLeft", "MiddleLeft", "BottomRight", "TopFarRight", "MiddleFarLeft", "TopRight"]
+    names = ["Dove", "Heitmann", "Denkmit", "Milk", "Cereal", "Juice"][:n]
+    world = SupermarketWorld(at=dict(zip(names, shelf, strict=False)))
+    trace = run(load(f"scaling/shopping_demo_{n}"), "main", [], world)
+    assert trace.failure is None and not world.error
+    tables = ["TableA", "TableB", "TableC", "TableD", "TableE", "TableF"][:n]
+    assert sorted(world.at.values()) == tables

@@ -11,3 +11,6 @@ object Dove, Heitmann
 
 ; No shelf rows are assigned here (AllInAssignedRow is for Shelf Filling).
 [object,row] !AssignedRow(object,row).
+
+; Goal of the Shopping Demo: at the end every object is on the table.
+goal AllOnTable: [object] {tablesection} HoldsAt(At(object,tablesection),End).

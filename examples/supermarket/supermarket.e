@@ -203,7 +203,5 @@ safety IntendedEffects:
 safety NoCollision: [object1,object2,place,time]
   HoldsAt(At(object1,place),time) & HoldsAt(At(object2,place),time) -> object1=object2.
 
-goal AllOnTable: [object] {tablesection} HoldsAt(At(object,tablesection),End).
-
-goal AllInAssignedRow: [object,row] AssignedRow(object,row) ->
-  {place} InRow(place,row) & HoldsAt(At(object,place),End).
+; The goals differ per scenario: shopping.e (every object on the table) and
+; shelf_filling.e (every object in its assigned row) declare their own.

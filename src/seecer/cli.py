@@ -102,7 +102,13 @@ def _verify(args: argparse.Namespace) -> int:
         backend=args.backend,
         solver=args.solver,
     )
-    verifier = PlanVerifier(program, dom, Binding.load(args.binding), options)
+    binding_path = args.binding
+    if binding_path is None:
+        beside = os.path.join(os.path.dirname(os.path.abspath(args.env)), "binding.toml")
+        if os.path.exists(beside):
+            binding_path = beside
+            print(f"note: using the binding {os.path.relpath(beside)}", file=sys.stderr)
+    verifier = PlanVerifier(program, dom, Binding.load(binding_path), options)
     result = verifier.run()
     if result.inconsistency is not None:
         data = {"verdict": "inconsistent", "inconsistency": result.inconsistency}
@@ -213,7 +219,11 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="NAME=SORT|VALUE",
         help="an entry parameter: symbolic over a DEC sort, or a concrete value (repeatable)",
     )
-    ver.add_argument("--binding", help="TOML file mapping designators and values to DEC symbols")
+    ver.add_argument(
+        "--binding",
+        help="TOML file mapping designators and values to DEC symbols "
+        "(default: binding.toml beside the environment, if there is one)",
+    )
     ver.add_argument("-I", dest="include", action="append", default=[], metavar="DIR")
     ver.add_argument("--only", action="append", default=[], metavar="NAME")
     ver.add_argument("--all", action="store_true", help="collect every counterexample")

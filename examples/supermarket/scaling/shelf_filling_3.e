@@ -9,3 +9,7 @@ AssignedRow(Dove,Top).
 AssignedRow(Heitmann,Middle).
 AssignedRow(Denkmit,Bottom).
 completion AssignedRow
+
+; Goal of Shelf Filling: at the end every object is in its assigned shelf row.
+goal AllInAssignedRow: [object,row] AssignedRow(object,row) ->
+  {place} InRow(place,row) & HoldsAt(At(object,place),End).

@@ -10,3 +10,7 @@ AssignedRow(Heitmann,Middle).
 AssignedRow(Denkmit,Bottom).
 AssignedRow(Milk,Top).
 completion AssignedRow
+
+; Goal of Shelf Filling: at the end every object is in its assigned shelf row.
+goal AllInAssignedRow: [object,row] AssignedRow(object,row) ->
+  {place} InRow(place,row) & HoldsAt(At(object,place),End).

@@ -11,3 +11,7 @@ AssignedRow(Denkmit,Bottom).
 AssignedRow(Milk,Top).
 AssignedRow(Cereal,Middle).
 completion AssignedRow
+
+; Goal of Shelf Filling: at the end every object is in its assigned shelf row.
+goal AllInAssignedRow: [object,row] AssignedRow(object,row) ->
+  {place} InRow(place,row) & HoldsAt(At(object,place),End).

@@ -13,7 +13,12 @@
 ;;; Verify against supermarket.e (shelf_filling.e):
 ;;;   seecer verify shelf_filling_5.lisp --env shelf_filling_5.e --binding binding.toml \
 ;;;     --only NoError --only IntendedEffects --only NoCollision --only AllInAssignedRow
-;;; Entry: MAIN, no arguments.  Expected: Safe.
+;;; Entry: MAIN, no arguments.  Expected: UNSAFE (AllInAssignedRow): with two rows
+;;; assigned twice the plan can deadlock, e.g. Dove MiddleLeft, Heitmann TableD,
+;;; Denkmit TableC, Milk (Top) MiddleFarLeft, Cereal (Middle) TopFarLeft: Milk waits
+;;; for the top row's left half (Dove, Cereal) and Cereal for the middle row's (Heitmann,
+;;; Milk); a Safe plan would need to park one of them on the table.  Checked concretely:
+;;; 3 and 4 objects succeed from every initial placement (3360 and 43680 of them).
 
 (in-package :shelf-filling)
 

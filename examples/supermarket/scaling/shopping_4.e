@@ -7,3 +7,6 @@ object Dove, Heitmann, Denkmit, Milk
 
 [object,place] HoldsAt(At(object,place),0) -> !IsTable(place).
 [object,row] !AssignedRow(object,row).
+
+; Goal of the Shopping Demo: at the end every object is on the table.
+goal AllOnTable: [object] {tablesection} HoldsAt(At(object,tablesection),End).

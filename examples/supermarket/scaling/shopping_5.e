@@ -11,3 +11,6 @@ Y(TableE)=80. Z(TableE)=75.
 
 [object,place] HoldsAt(At(object,place),0) -> !IsTable(place).
 [object,row] !AssignedRow(object,row).
+
+; Goal of the Shopping Demo: at the end every object is on the table.
+goal AllOnTable: [object] {tablesection} HoldsAt(At(object,tablesection),End).

@@ -36,6 +36,29 @@ class SymWorld(Protocol):
 
 
 NOT_HANDLED = object()
+LIFT_LIMIT = 512
+
+
+class Failed:
+    """The outcome of a native on some values of a symbolic argument: an error.
+
+    It stays inside the symbolic result; if a path can really take it (the oracle
+    finds its condition feasible where the value is used), the error is raised."""
+
+    __slots__ = ("error",)
+
+    def __init__(self, error: Exception) -> None:
+        self.error = error
+
+    def __hash__(self) -> int:
+        return hash(("Failed", str(self.error)))
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, Failed) and str(other.error) == str(self.error)
+
+    def __repr__(self) -> str:
+        return f"Failed({self.error})"
+
 
 # Natives that only move values around: symbolic arguments pass through.
 _STRUCTURAL = {
@@ -76,7 +99,12 @@ class SymbolicInterpreter(Interpreter):
         if isinstance(value, SymBool):
             return True if self.oracle.truth(value, span) else None
         if isinstance(value, SymChoice):
-            return self.oracle.choose(value, span)
+            chosen = self.oracle.choose(value, span)
+            if isinstance(chosen, Failed):
+                raise chosen.error
+            return chosen
+        if isinstance(value, Failed):
+            raise value.error
         if isinstance(value, tuple):
             return tuple(self.concrete(v, span) for v in value)
         if isinstance(value, DesignatorValue):
@@ -98,7 +126,23 @@ class SymbolicInterpreter(Interpreter):
         if isinstance(value, SymBool):
             return self.oracle.truth(value, span)
         if isinstance(value, SymChoice):
-            return True  # a value of a sort is never NIL
+            failed = [cond for v, cond in value.options if isinstance(v, Failed)]
+            if failed:
+                expr = failed[0] if len(failed) == 1 else ("or", tuple(failed))
+                if self.oracle.truth(SymBool(expr, value.origin), span):
+                    return bool(self.concrete(value, span))
+                value = SymChoice(
+                    value.sort,
+                    tuple((v, c) for v, c in value.options if not isinstance(v, Failed)),
+                    value.origin,
+                )
+            truthy = [cond for v, cond in value.options if v is not None and v is not False]
+            if len(truthy) == len(value.options):
+                return True
+            if not truthy:
+                return False
+            expr = truthy[0] if len(truthy) == 1 else ("or", tuple(truthy))
+            return self.oracle.truth(SymBool(expr, value.origin), span)
         return value is not None and value is not False
 
     # ------------------------------------------------------------ overridden forms
@@ -119,12 +163,95 @@ class SymbolicInterpreter(Interpreter):
             handled = self._symbolic_native(name, args)
             if handled is not NOT_HANDLED:
                 return handled
-            if name not in _STRUCTURAL:
+            if name not in _STRUCTURAL and any(is_symbolic(a) for a in args):
+                lifted = self._lift(fn, name, args, span)
+                if lifted is not NOT_HANDLED:
+                    return lifted
                 args = [self.concrete(a, span) for a in args]
-            value = self.sym_world.call_function(name, args, span)
-            if value is not NOT_HANDLED:
-                return value
+            elif name not in _STRUCTURAL:
+                args = [self.concrete(a, span) for a in args]
+            elif any(is_symbolic(a) for a in args):
+                # A list function on a symbolic list (not just a symbolic element).
+                try:
+                    return self._call_native(fn, name, args, span)
+                except Exception:  # noqa: BLE001
+                    lifted = self._lift(fn, name, args, span)
+                    if lifted is not NOT_HANDLED:
+                        return lifted
+                    args = [self.concrete(a, span) for a in args]
+            return self._call_native(fn, name, args, span)
         return super().apply(fn, args, span)
+
+    def _call_native(self, fn: Any, name: str, args: list[Any], span: Span | None) -> Any:
+        value = self.sym_world.call_function(name, args, span)
+        if value is not NOT_HANDLED:
+            return value
+        return super().apply(fn, args, span)
+
+    def _lift(self, fn: Any, name: str, args: list[Any], span: Span | None) -> Any:
+        """Apply a pure native to every combination of its symbolic arguments' values.
+
+        The result is symbolic over the distinct results (each with the disjunction
+        of the conditions that produce it), so the path splits only where the plan
+        branches on it, not on every value that flows through a computation.
+        Falls back to splitting when there are too many combinations, a result is
+        not hashable, or some combination fails.
+        """
+        choices: list[list[tuple[Any, tuple]]] = []
+        size = 1
+        for a in args:
+            if isinstance(a, SymChoice):
+                opts = list(a.options)
+            elif isinstance(a, SymBool):
+                opts = [(True, a.expr), (None, a.negate().expr)]
+            elif isinstance(a, tuple) and any(is_symbolic(x) for x in a):
+                return NOT_HANDLED
+            else:
+                opts = [(a, ("const", True))]
+            size *= len(opts)
+            if size > LIFT_LIMIT:
+                return NOT_HANDLED
+            choices.append(opts)
+        groups: dict[Any, list[tuple]] = {}
+        import itertools
+
+        for combo in itertools.product(*choices):
+            values = [v for v, _ in combo]
+            failed = next((v for v in values if isinstance(v, Failed)), None)
+            if failed is not None:
+                result: Any = failed
+            else:
+                try:
+                    result = self._call_native(fn, name, values, span)
+                    hash(result)
+                except TypeError:
+                    return NOT_HANDLED  # an unhashable result: split instead
+                except Exception as exc:  # noqa: BLE001 - kept as a possible outcome
+                    result = Failed(exc)
+            if is_symbolic(result):
+                return NOT_HANDLED
+            conds = tuple(c for _, c in combo if c != ("const", True))
+            expr = (
+                ("const", True) if not conds else (conds[0] if len(conds) == 1 else ("and", conds))
+            )
+            groups.setdefault(result, []).append(expr)
+        origin = f"({name.lower()} ...)"
+        if len(groups) == 1:
+            return next(iter(groups))
+        options = []
+        for result, exprs in groups.items():
+            if any(e == ("const", True) for e in exprs):
+                cond: tuple = ("const", True)
+            else:
+                cond = exprs[0] if len(exprs) == 1 else ("or", tuple(exprs))
+            options.append((result, cond))
+        if all(r is None or r is True or r is False for r, _ in options) and not any(
+            isinstance(r, Failed) for r, _ in options
+        ):
+            truthy = [c for r, c in options if r is not None and r is not False]
+            expr = truthy[0] if len(truthy) == 1 else ("or", tuple(truthy))
+            return SymBool(expr, origin)
+        return SymChoice("value", tuple(options), origin)
 
     def _symbolic_native(self, name: str, args: Sequence[Any]) -> Any:
         if name in ("NOT", "NULL") and len(args) == 1:

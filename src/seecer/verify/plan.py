@@ -21,7 +21,7 @@ from seecer.cpl.errors import CplError, StepLimit
 from seecer.cpl.expand import expand_program
 from seecer.cpl.reader import read_file
 from seecer.dec import ir
-from seecer.dec.cnf import GF, mk_or
+from seecer.dec.cnf import GF, mk_or, neg
 from seecer.dec.domain import Domain, Sentence
 from seecer.dec.model import DecModel
 from seecer.dec.session import Session
@@ -124,17 +124,19 @@ class _Replay:
     def start(self) -> None:
         self.pos = 0
 
-    def op(self, key: tuple, apply, horizon_after: int | None = None) -> None:
+    def op(self, key: tuple, apply, horizon_after: int | None = None) -> bool:
+        """Apply an operation in a new scope, or reuse it from the previous run (False)."""
         s = self.session
         if self.pos < len(self.applied) and self.applied[self.pos] == key:
             self.pos += 1
-            return
+            return False
         self.sync()
         s.push()
         apply()
         self.applied.append(key)
         self.horizons.append(horizon_after if horizon_after is not None else self.horizon())
         self.pos += 1
+        return True
 
     def horizon(self) -> int:
         return self.horizons[self.pos - 1] if self.pos else self.session.tmin
@@ -172,6 +174,7 @@ class PlanVerifier:
         self.replay = _Replay(self.session)
         self.returnval = dom.symbols.get("ReturnVal")
         self._viol_cache: dict[tuple, GF] = {}
+        self._options_cache: dict[tuple, list] = {}
         self.counterexamples: list[PlanCounterexample] = []
         self.reasons: list[str] = []
         self.inconsistency: Any = None
@@ -293,6 +296,8 @@ class PlanVerifier:
     def _run_path(self, decider: Decider) -> tuple[PathEnd, Any]:
         self.replay.start()
         self.decider = decider
+        self._decided: dict[tuple, bool] = {}
+        self._chosen: dict[SymChoice, tuple] = {}
         self.actions: dict[int, list[tuple]] = {}
         self.pending: tuple[int, list[tuple]] | None = None
         world = _World(self)
@@ -360,7 +365,8 @@ class PlanVerifier:
             s.set_horizon(step + 1)
             s.happens_exactly(step, chosen)
 
-        self.replay.op(("time", step, chosen), apply, horizon_after=step + 1)
+        if not self.replay.op(("time", step, chosen), apply, horizon_after=step + 1):
+            return  # checked when this prefix was first explored
         self.replay.sync()
         result = s.solve()
         if result is False:
@@ -447,33 +453,82 @@ class PlanVerifier:
     # ------------------------------------------------------------ decisions
 
     def truth(self, value: SymBool, span) -> bool:
+        memo = self._decided.get(value.expr)
+        if memo is not None:
+            return memo
         self._commit()
-        options = [True, False]
         cond = {True: value, False: value.negate()}
-
-        def feasible(opt: bool) -> bool | None:
-            return self._feasible(cond[opt])
-
+        options = self._feasible_options(value.origin, [True, False], cond)
         i = self.decider.choose(
-            value.origin or "branch", options, feasible, span, lambda o: "true" if o else "false"
+            value.origin or "branch", options, _always, span, lambda o: "true" if o else "false"
         )
         chosen = options[i]
         self._assume(cond[chosen])
+        self._decided[value.expr] = chosen
+        self._decided[value.negate().expr] = not chosen
         return chosen
 
     def choose(self, value: SymChoice, span) -> Any:
+        memo = self._chosen.get(value)
+        if memo is not None:
+            return memo[0]
         self._commit()
-        options = [v for v, _ in value.options]
         conds = {v: SymBool(e, value.origin) for v, e in value.options}
-
-        def feasible(opt) -> bool | None:
-            return self._feasible(conds[opt])
-
+        options = self._feasible_options(value.origin, [v for v, _ in value.options], conds)
         label = value.origin or f"value of sort {value.sort}"
-        i = self.decider.choose(label, options, feasible, span, _show_plan_value)
+        i = self.decider.choose(label, options, _always, span, _show_plan_value)
         chosen = options[i]
         self._assume(conds[chosen])
+        self._chosen[value] = (chosen,)
         return chosen
+
+    def _feasible_options(self, label: str, options: list, conds: dict) -> list:
+        """The options whose condition the path allows, computed once per decision node.
+
+        Found by model enumeration: solve, read which option the model takes, exclude
+        it, solve again; so k feasible options cost k+1 solver calls, and an option
+        never explored is never an infeasible run.
+        """
+        key = (tuple(d.chosen for d in self.decider.taken), label)
+        cached = self._options_cache.get(key)
+        if cached is not None:
+            return cached
+        fixed = [o for o in options if conds[o].expr == ("const", True)]
+        if fixed:
+            result = fixed if len(fixed) == len(options) else None
+            if result is not None:
+                self._options_cache[key] = result
+                return result
+        self.replay.sync()
+        s = self.session
+        built = {o: conds[o].build(s) for o in options}
+        found: list = []
+        excluded: list[int] = []
+        candidates = [o for o in options if built[o] is not False]
+        while True:
+            open_ = [o for o in candidates if o not in found]
+            if not open_:
+                break
+            result = s.solve(excluded)
+            if result is None:
+                raise _Stop(PathEnd.UNKNOWN)
+            if not result:
+                break
+            true = s.backend.true_vars()
+            hit = [o for o in open_ if evaluate(built[o], true)]
+            if not hit:
+                break
+            found.extend(hit)
+            for o in hit:
+                if built[o] is True:
+                    excluded = None  # type: ignore[assignment]
+                    break
+                excluded.append(s.lit(neg(built[o])))
+            if excluded is None:
+                break
+        result = [o for o in options if o in found]
+        self._options_cache[key] = result
+        return result
 
     def _feasible(self, cond: SymBool) -> bool | None:
         if cond.expr == ("const", True):
@@ -525,6 +580,10 @@ def _source_line(span) -> str:
             lines = []
         _LINES[span.file] = lines
     return lines[span.line - 1].strip() if 0 < span.line <= len(lines) else ""
+
+
+def _always(_: Any) -> bool:
+    return True
 
 
 def _show_plan_value(v: Any) -> str:
