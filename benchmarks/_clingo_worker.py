@@ -4,6 +4,7 @@ argv[1] is a JSON object: {"files": [...], "consts": {name: value},
 "mode": "first" | "count", "max_models": int, "show_model": bool}.
 Prints one JSON object on stdout.
 """
+
 from __future__ import annotations
 
 import json

@@ -8,6 +8,7 @@ instances it also enumerates all models projected on holdsAt/happens and, where
 the benchmark equals an example of the DEC reasoner distribution, compares the
 models with the DEC reasoner's recorded output (examples/**/*.txt).
 """
+
 from __future__ import annotations
 
 import re
@@ -86,7 +87,7 @@ def _parse_model(body: str, maxtime: int) -> set[str]:
             break
         ln = ln.rstrip(".")
         if ln.startswith("Happens("):
-            ev, tp = ln[len("Happens("):-1].rsplit(",", 1)
+            ev, tp = ln[len("Happens(") : -1].rsplit(",", 1)
             atoms.add(f"happens({_asp_term(ev)},{int(tp)})")
         elif ln[0] in "+-":
             pending.append((ln[0], _asp_term(ln[1:])))
@@ -108,9 +109,17 @@ def main(argv: list[str]) -> int:
     for name in names:
         e_file = ECASP / f"{name}.e"
         r = run_clingo(name, e_file)
-        row = {"problem": name, "horizon": r["maxtime"], "sat": r["satisfiable"],
-               "seconds": r["seconds"], "mb": r["peak_mb"], "atoms": r["atoms"],
-               "rules": r["rules"], "models": "", "dec": ""}
+        row = {
+            "problem": name,
+            "horizon": r["maxtime"],
+            "sat": r["satisfiable"],
+            "seconds": r["seconds"],
+            "mb": r["peak_mb"],
+            "atoms": r["atoms"],
+            "rules": r["rules"],
+            "models": "",
+            "dec": "",
+        }
         if not r["satisfiable"]:
             problems.append(f"{name}: UNSATISFIABLE")
         if do_count and name in SMALL:
@@ -123,8 +132,9 @@ def main(argv: list[str]) -> int:
                 same = ours == set(dec_models)
                 row["dec"] = f"{reported} {'same' if same else 'DIFF'}"
                 if not same or reported != c["models"]:
-                    problems.append(f"{name}: clingo {c['models']} models, DEC {reported}; "
-                                    f"sets equal: {same}")
+                    problems.append(
+                        f"{name}: clingo {c['models']} models, DEC {reported}; sets equal: {same}"
+                    )
                     for m in set(dec_models) - ours:
                         problems.append(f"  only DEC:    {sorted(m)}")
                     for m in ours - set(dec_models):
@@ -138,9 +148,17 @@ def main(argv: list[str]) -> int:
 
 
 def _print(rows: list[dict]) -> None:
-    cols = [("problem", "Problem"), ("horizon", "maxtime"), ("sat", "SAT"),
-            ("seconds", "seconds"), ("mb", "peak MB"), ("atoms", "atoms"),
-            ("rules", "rules"), ("models", "#models"), ("dec", "DEC #models / set")]
+    cols = [
+        ("problem", "Problem"),
+        ("horizon", "maxtime"),
+        ("sat", "SAT"),
+        ("seconds", "seconds"),
+        ("mb", "peak MB"),
+        ("atoms", "atoms"),
+        ("rules", "rules"),
+        ("models", "#models"),
+        ("dec", "DEC #models / set"),
+    ]
 
     def fmt(k: str, v) -> str:
         if k == "seconds":

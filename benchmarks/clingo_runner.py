@@ -12,6 +12,7 @@ model, measured inside the child (interpreter start-up and ``import clingo``
 excluded).  ``peak_mb`` is the child's peak RSS (ru_maxrss, includes the
 ~18 MB of a bare Python + clingo process; see ``base_mb``).
 """
+
 from __future__ import annotations
 
 import json
@@ -45,38 +46,74 @@ INSTANCES: dict[str, dict[str, Any]] = {
     "DeadOrAlive3": _inst("DeadOrAlive", maxtime=3, t_load=0, t_sneeze=1, t_shoot=2),
     "DeadOrAlive40": _inst("DeadOrAlive", maxtime=40, t_load=10, t_sneeze=20, t_shoot=35),
     "FallingObjectWithAntiTrajectory5": _inst(
-        "FallingObjectWithAntiTrajectory", TRAJ, maxtime=5, h0=3, maxheight=3, maxoffset=3),
+        "FallingObjectWithAntiTrajectory", TRAJ, maxtime=5, h0=3, maxheight=3, maxoffset=3
+    ),
     "FallingObjectWithAntiTrajectory15": _inst(
-        "FallingObjectWithAntiTrajectory", TRAJ, maxtime=15, h0=10, maxheight=10, maxoffset=10),
+        "FallingObjectWithAntiTrajectory", TRAJ, maxtime=15, h0=10, maxheight=10, maxoffset=10
+    ),
     "FallingObjectWithAntiTrajectory25": _inst(
-        "FallingObjectWithAntiTrajectory", TRAJ, maxtime=25, h0=18, maxheight=18, maxoffset=18),
+        "FallingObjectWithAntiTrajectory", TRAJ, maxtime=25, h0=18, maxheight=18, maxoffset=18
+    ),
     "FallingObjectWithAntiTrajectory40": _inst(
-        "FallingObjectWithAntiTrajectory", TRAJ, maxtime=40, h0=35, maxheight=35, maxoffset=35),
+        "FallingObjectWithAntiTrajectory", TRAJ, maxtime=40, h0=35, maxheight=35, maxoffset=35
+    ),
     "FallingObjectWithEvents5": _inst(
-        "FallingObjectWithEvents", TRAJ, maxtime=5, t_drop=0, t_obs=0, h0=3,
-        maxheight=3, maxoffset=3),
+        "FallingObjectWithEvents",
+        TRAJ,
+        maxtime=5,
+        t_drop=0,
+        t_obs=0,
+        h0=3,
+        maxheight=3,
+        maxoffset=3,
+    ),
     "FallingObjectWithEvents20": _inst(
-        "FallingObjectWithEvents", TRAJ, maxtime=20, t_drop=12, t_obs=12, h0=3,
-        maxheight=12, maxoffset=12),
+        "FallingObjectWithEvents",
+        TRAJ,
+        maxtime=20,
+        t_drop=12,
+        t_obs=12,
+        h0=3,
+        maxheight=12,
+        maxoffset=12,
+    ),
     "FallingObjectWithEvents25": _inst(
-        "FallingObjectWithEvents", TRAJ, maxtime=25, t_drop=18, t_obs=18, h0=3,
-        maxheight=18, maxoffset=18),
+        "FallingObjectWithEvents",
+        TRAJ,
+        maxtime=25,
+        t_drop=18,
+        t_obs=18,
+        h0=3,
+        maxheight=18,
+        maxoffset=18,
+    ),
     "FallingObjectWithEvents40": _inst(
-        "FallingObjectWithEvents", TRAJ, maxtime=40, t_drop=0, t_obs=0, h0=35,
-        maxheight=35, maxoffset=35),
+        "FallingObjectWithEvents",
+        TRAJ,
+        maxtime=40,
+        t_drop=0,
+        t_obs=0,
+        h0=35,
+        maxheight=35,
+        maxoffset=35,
+    ),
     "Happy2": _inst("Happy", maxtime=2, t_feed=1),
     "Happy40": _inst("Happy", maxtime=40, t_feed=25),
     "HotAirBalloon3": _inst("HotAirBalloon", TRAJ, maxtime=3, t_off=2, maxheight=2, maxoffset=2),
     "HotAirBalloon15": _inst("HotAirBalloon", TRAJ, maxtime=15, t_off=6, maxheight=6, maxoffset=6),
     "HotAirBalloon20": _inst("HotAirBalloon", TRAJ, maxtime=20, t_off=8, maxheight=8, maxoffset=8),
     "HotAirBalloon40": _inst(
-        "HotAirBalloon", TRAJ, maxtime=40, t_off=20, maxheight=20, maxoffset=20),
+        "HotAirBalloon", TRAJ, maxtime=40, t_off=20, maxheight=20, maxoffset=20
+    ),
     "KitchenSink_M5": _inst(
-        "KitchenSink", TRAJ, maxtime=5, t_tapon=0, h_overflow=3, maxheight=4, maxoffset=4),
+        "KitchenSink", TRAJ, maxtime=5, t_tapon=0, h_overflow=3, maxheight=4, maxoffset=4
+    ),
     "KitchenSink_M25": _inst(
-        "KitchenSink", TRAJ, maxtime=25, t_tapon=5, h_overflow=15, maxheight=15, maxoffset=15),
+        "KitchenSink", TRAJ, maxtime=25, t_tapon=5, h_overflow=15, maxheight=15, maxoffset=15
+    ),
     "KitchenSink_M40": _inst(
-        "KitchenSink", TRAJ, maxtime=40, t_tapon=10, h_overflow=25, maxheight=25, maxoffset=25),
+        "KitchenSink", TRAJ, maxtime=40, t_tapon=10, h_overflow=25, maxheight=25, maxoffset=25
+    ),
     "RussianTurkey4": _inst("RussianTurkey", maxtime=4, t_load=1, t_spin=2, t_shoot=3),
     "RussianTurkey40": _inst("RussianTurkey", maxtime=40, t_load=10, t_spin=20, t_shoot=30),
     "StolenCar2": _inst("StolenCar", maxtime=2, t_park=0, extra=0),
@@ -96,9 +133,20 @@ INSTANCES: dict[str, dict[str, Any]] = {
 
 # Instances small enough to enumerate all models (projected on holdsAt/happens).
 SMALL = [
-    "KitchenSink_M5", "Yale3", "CoinToss4", "DeadOrAlive3", "StolenCar2", "StuffyRoom2",
-    "Telephone3", "ThielscherCircuit1", "HotAirBalloon3", "FallingObjectWithEvents5",
-    "FallingObjectWithAntiTrajectory5", "Supermarket12", "ChessBoard2", "Happy2",
+    "KitchenSink_M5",
+    "Yale3",
+    "CoinToss4",
+    "DeadOrAlive3",
+    "StolenCar2",
+    "StuffyRoom2",
+    "Telephone3",
+    "ThielscherCircuit1",
+    "HotAirBalloon3",
+    "FallingObjectWithEvents5",
+    "FallingObjectWithAntiTrajectory5",
+    "Supermarket12",
+    "ChessBoard2",
+    "Happy2",
     "RussianTurkey4",
 ]
 
@@ -123,15 +171,23 @@ def _run_worker(req: dict[str, Any], timeout: float | None) -> dict[str, Any]:
     before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
     proc = subprocess.Popen(
         [sys.executable, str(WORKER), json.dumps(req)],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
     )
     try:
         out, err = proc.communicate(timeout=timeout)
     except subprocess.TimeoutExpired:
         proc.kill()
         proc.communicate()
-        return {"satisfiable": None, "timeout": True, "seconds": float(timeout or 0),
-                "peak_mb": None, "atoms": None, "rules": None}
+        return {
+            "satisfiable": None,
+            "timeout": True,
+            "seconds": float(timeout or 0),
+            "peak_mb": None,
+            "atoms": None,
+            "rules": None,
+        }
     if proc.returncode != 0:
         raise RuntimeError(f"clingo worker failed (rc={proc.returncode}):\n{err}")
     res = json.loads(out.strip().splitlines()[-1])
@@ -151,8 +207,13 @@ def _request(spec: dict[str, Any], **kw: Any) -> dict[str, Any]:
     }
 
 
-def run_clingo(problem_name: str, e_file: Path | str | None = None, *,
-               timeout: float | None = 600.0, show_model: bool = False) -> dict[str, Any]:
+def run_clingo(
+    problem_name: str,
+    e_file: Path | str | None = None,
+    *,
+    timeout: float | None = 600.0,
+    show_model: bool = False,
+) -> dict[str, Any]:
     """Ground and solve one benchmark up to its first model, in a child process.
 
     Returns {"satisfiable", "seconds", "peak_mb", "atoms", "rules", plus
@@ -166,17 +227,23 @@ def run_clingo(problem_name: str, e_file: Path | str | None = None, *,
     return res
 
 
-def count_models(problem_name: str, e_file: Path | str | None = None, *,
-                 max_models: int = 0, timeout: float | None = 600.0,
-                 all_models: bool = False) -> dict[str, Any]:
+def count_models(
+    problem_name: str,
+    e_file: Path | str | None = None,
+    *,
+    max_models: int = 0,
+    timeout: float | None = 600.0,
+    all_models: bool = False,
+) -> dict[str, Any]:
     """Enumerate models projected on the shown atoms (holdsAt/2, happens/2).
 
     ``max_models=0`` means all; result["exhausted"] tells whether the count is complete.
     With all_models, result["all_models"] lists each model's shown atoms.
     """
     key, spec = lookup(problem_name, e_file)
-    res = _run_worker(_request(spec, mode="count", max_models=max_models,
-                               all_models=all_models), timeout)
+    res = _run_worker(
+        _request(spec, mode="count", max_models=max_models, all_models=all_models), timeout
+    )
     res["instance"] = key
     res["maxtime"] = spec["consts"]["maxtime"]
     return res

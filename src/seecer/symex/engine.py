@@ -82,6 +82,43 @@ _STRUCTURAL = {
 _EQUALITY = {"EQ", "EQL", "EQUAL"}
 
 
+def _nested_symbolic(value: Any) -> bool:
+    """A list (at any depth) that holds a symbolic value."""
+    return isinstance(value, tuple) and any(is_symbolic(v) or _nested_symbolic(v) for v in value)
+
+
+def _conj(parts: tuple) -> tuple:
+    parts = tuple(p for p in parts if p != ("const", True))
+    if any(p == ("const", False) for p in parts):
+        return ("const", False)
+    if not parts:
+        return ("const", True)
+    return parts[0] if len(parts) == 1 else ("and", parts)
+
+
+def _disj(parts) -> tuple:
+    parts = tuple(p for p in parts if p != ("const", False))
+    if any(p == ("const", True) for p in parts):
+        return ("const", True)
+    if not parts:
+        return ("const", False)
+    return parts[0] if len(parts) == 1 else ("or", parts)
+
+
+def _choice(options: list[tuple[Any, tuple]], origin: str) -> Any:
+    """A SymChoice over the options that are not trivially impossible (merged by value)."""
+    merged: dict[Any, list[tuple]] = {}
+    for value, cond in options:
+        if cond == ("const", False):
+            continue
+        merged.setdefault(value, []).append(cond)
+    if len(merged) == 1:
+        ((value, conds),) = merged.items()
+        if _disj(conds) == ("const", True):
+            return value
+    return SymChoice("value", tuple((v, _disj(c)) for v, c in merged.items()), origin)
+
+
 class SymbolicInterpreter(Interpreter):
     """One run of a plan along the path the oracle's choices determine."""
 
@@ -174,7 +211,7 @@ class SymbolicInterpreter(Interpreter):
                 # A list function on a symbolic list (not just a symbolic element).
                 try:
                     return self._call_native(fn, name, args, span)
-                except Exception:  # noqa: BLE001
+                except Exception:  # noqa: BLE001 - e.g. CONS onto a symbolic list
                     lifted = self._lift(fn, name, args, span)
                     if lifted is not NOT_HANDLED:
                         return lifted
@@ -217,9 +254,19 @@ class SymbolicInterpreter(Interpreter):
 
         for combo in itertools.product(*choices):
             values = [v for v, _ in combo]
+            conds = tuple(c for _, c in combo if c != ("const", True))
+            expr = (
+                ("const", True) if not conds else (conds[0] if len(conds) == 1 else ("and", conds))
+            )
             failed = next((v for v in values if isinstance(v, Failed)), None)
             if failed is not None:
-                result: Any = failed
+                groups.setdefault(failed, []).append(expr)
+                continue
+            if name not in _STRUCTURAL and any(_nested_symbolic(v) for v in values):
+                # A list holding symbolic values: only the symbolic-aware natives apply.
+                result = self._symbolic_native(name, values)
+                if result is NOT_HANDLED:
+                    return NOT_HANDLED
             else:
                 try:
                     result = self._call_native(fn, name, values, span)
@@ -228,13 +275,16 @@ class SymbolicInterpreter(Interpreter):
                     return NOT_HANDLED  # an unhashable result: split instead
                 except Exception as exc:  # noqa: BLE001 - kept as a possible outcome
                     result = Failed(exc)
-            if is_symbolic(result):
+            if isinstance(result, SymChoice):
+                for v, c in result.options:
+                    groups.setdefault(v, []).append(_conj((expr, c)))
+            elif isinstance(result, SymBool):
+                groups.setdefault(True, []).append(_conj((expr, result.expr)))
+                groups.setdefault(None, []).append(_conj((expr, result.negate().expr)))
+            else:
+                groups.setdefault(result, []).append(expr)
+            if len(groups) > LIFT_LIMIT:
                 return NOT_HANDLED
-            conds = tuple(c for _, c in combo if c != ("const", True))
-            expr = (
-                ("const", True) if not conds else (conds[0] if len(conds) == 1 else ("and", conds))
-            )
-            groups.setdefault(result, []).append(expr)
         origin = f"({name.lower()} ...)"
         if len(groups) == 1:
             return next(iter(groups))
@@ -259,14 +309,82 @@ class SymbolicInterpreter(Interpreter):
             if isinstance(a, SymBool):
                 return a.negate()
             if isinstance(a, SymChoice):
-                return None
+                nil = [c for v, c in a.options if v is None or v is False]
+                if not nil:
+                    return None
+                if any(isinstance(v, Failed) for v, _ in a.options):
+                    return NOT_HANDLED
+                return SymBool(_disj(nil), a.origin)
         if name in _EQUALITY and len(args) == 2:
             a, b = args
             if isinstance(b, SymChoice) and not is_symbolic(a):
                 a, b = b, a
             if isinstance(a, SymChoice) and not is_symbolic(b):
                 return a.condition(b)
+        if name == "MEMBER" and len(args) == 2 and isinstance(args[1], tuple):
+            x, lst = args
+            if is_symbolic(x) or any(is_symbolic(e) for e in lst):
+                return self._member(x, lst)
+        if name == "REMOVE" and len(args) == 2 and isinstance(args[1], tuple):
+            x, lst = args
+            if (is_symbolic(x) or any(is_symbolic(e) for e in lst)) and len(lst) <= 6:
+                return self._remove(x, lst)
         return NOT_HANDLED
+
+    def _equal(self, a: Any, b: Any) -> tuple | None:
+        """A SymBool expression for a = b (EQL), or None when it cannot be built."""
+        from seecer.cpl.natives import eql
+
+        if isinstance(a, SymBool) or isinstance(b, SymBool):
+            return None
+        if not is_symbolic(a) and not is_symbolic(b):
+            return ("const", bool(eql(a, b)))
+        if isinstance(b, SymChoice) and not is_symbolic(a):
+            a, b = b, a
+        if isinstance(a, SymChoice) and not is_symbolic(b):
+            return a.condition(b).expr
+        if isinstance(a, SymChoice) and isinstance(b, SymChoice):
+            parts = []
+            for va, ca in a.options:
+                for vb, cb in b.options:
+                    if isinstance(va, Failed) or isinstance(vb, Failed):
+                        return None
+                    if eql(va, vb):
+                        parts.append(_conj((ca, cb)))
+            return _disj(parts) if parts else ("const", False)
+        return None
+
+    def _member(self, x: Any, lst: tuple) -> Any:
+        """(member x lst) with symbolic values: the tail at the first equal element, or NIL."""
+        options = []
+        earlier: list[tuple] = []
+        for i, e in enumerate(lst):
+            eq = self._equal(x, e)
+            if eq is None:
+                return NOT_HANDLED
+            options.append((lst[i:], _conj((eq, *[("not", d) for d in earlier]))))
+            earlier.append(eq)
+        options.append((None, _conj(tuple(("not", d) for d in earlier))))
+        return _choice(options, "(member ...)")
+
+    def _remove(self, x: Any, lst: tuple) -> Any:
+        """(remove x lst) with symbolic values: over which elements equal x."""
+        import itertools
+
+        eqs = []
+        for e in lst:
+            eq = self._equal(x, e)
+            if eq is None:
+                return NOT_HANDLED
+            eqs.append(eq)
+        options = []
+        for removed in itertools.product((False, True), repeat=len(lst)):
+            kept = tuple(e for e, r in zip(lst, removed, strict=True) if not r)
+            cond = _conj(
+                tuple(eq if r else ("not", eq) for eq, r in zip(eqs, removed, strict=True))
+            )
+            options.append((kept or None, cond))
+        return _choice(options, "(remove ...)")
 
     def _perform(self, e: c.Perform, env: Env) -> Any:
         desig = self.concrete(self.eval(e.designator, env), e.span)

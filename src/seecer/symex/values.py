@@ -41,6 +41,15 @@ class SymBool:
 
 
 def _build(expr: tuple, session) -> GF:
+    cache = session.__dict__.setdefault("_sym_built", {})
+    g = cache.get(expr)
+    if g is None:
+        g = _build_new(expr, session)
+        cache[expr] = g
+    return g
+
+
+def _build_new(expr: tuple, session) -> GF:
     kind = expr[0]
     if kind == "atom":
         pred, args = expr[1]

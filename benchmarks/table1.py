@@ -1,0 +1,209 @@
+"""The paper's Table 1 beside seecer's: the six supermarket plans, verified.
+
+    python benchmarks/table1.py [--json] [--only NAME]... [--sweep] [--timeout S]
+
+For each plan: lines of the plan, verdict, paths, total time, time grounding /
+encoding, solver time, and the paper's figures (DEC-SEECER, 2022) next to them
+with the speed-up. `--sweep` adds the scaling sweep: Shopping Demo with 2..6
+objects and Shelf Filling with 3..5 (examples/supermarket/scaling/).
+Verdicts come from the environment and the plans only: each run is a plain
+`verify_plan` call; the expected column is printed for comparison, not used.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+SUPER = ROOT / "examples" / "supermarket"
+sys.path.insert(0, str(ROOT / "src"))
+
+from seecer.dec.reasoner import load_domain  # noqa: E402
+from seecer.verify.binding import Binding  # noqa: E402
+from seecer.verify.plan import PlanOptions, PlanVerifier, load_plan  # noqa: E402
+
+
+@dataclass(frozen=True)
+class Row:
+    plan: str
+    file: str
+    env: str
+    paper_loc: int
+    paper_verdict: str
+    paper_paths: int
+    paper_seconds: float
+
+
+ROWS = [
+    Row("Shopping Demo", "shopping_demo.lisp", "shopping.e", 338, "safe", 16, 2144),
+    Row("Modified Shopping Demo 1", "shopping_demo_mod1.lisp", "shopping.e", 338, "unsafe", 2, 343),
+    Row("Modified Shopping Demo 2", "shopping_demo_mod2.lisp", "shopping.e", 327, "unsafe", 1, 176),
+    Row("Shelf Filling", "shelf_filling.lisp", "shelf_filling.e", 914, "safe", 123, 31370),
+    Row(
+        "Modified Shelf Filling 1",
+        "shelf_filling_mod1.lisp",
+        "shelf_filling.e",
+        823,
+        "unsafe",
+        10,
+        2823,
+    ),
+    Row(
+        "Modified Shelf Filling 2",
+        "shelf_filling_mod2.lisp",
+        "shelf_filling.e",
+        911,
+        "unsafe",
+        11,
+        3326,
+    ),
+]
+
+
+def lines_of(path: Path) -> int:
+    """Non-blank, non-comment lines."""
+    return sum(
+        1
+        for line in path.read_text().splitlines()
+        if line.strip() and not line.strip().startswith(";")
+    )
+
+
+def verify(plan: Path, env: Path, binding: Path, timeout: float | None) -> dict:
+    start = time.perf_counter()
+    program = load_plan(str(plan))
+    dom = load_domain(str(env))
+    options = PlanOptions(timeout=timeout)
+    result = PlanVerifier(program, dom, Binding.load(str(binding)), options).run()
+    total = time.perf_counter() - start
+    failing = sorted(
+        {v.property for cx in result.counterexamples for v in cx.counterexample.violations}
+    )
+    return {
+        "verdict": result.verdict.label,
+        "paths": result.paths,
+        "time_s": round(total, 3),
+        "grounding_s": round(result.ground_seconds, 3),
+        "solving_s": round(result.solve_seconds, 3),
+        "solver_calls": result.solver_calls,
+        "failing": failing,
+        "reasons": result.reasons,
+    }
+
+
+def table(rows: list[dict], headers: list[str]) -> str:
+    widths = [max(len(h), *(len(str(r[h])) for r in rows)) for h in headers]
+    out = ["| " + " | ".join(h.ljust(w) for h, w in zip(headers, widths, strict=True)) + " |"]
+    out.append("|" + "|".join("-" * (w + 2) for w in widths) + "|")
+    for r in rows:
+        cells = [
+            str(r[h]).rjust(w) if isinstance(r[h], (int, float)) else str(r[h]).ljust(w)
+            for h, w in zip(headers, widths, strict=True)
+        ]
+        out.append("| " + " | ".join(cells) + " |")
+    return "\n".join(out)
+
+
+def machine() -> str:
+    cpu = platform.processor() or "?"
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    import os
+
+    return f"{cpu}, {os.cpu_count()} cores, Python {platform.python_version()}"
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--json", action="store_true")
+    ap.add_argument("--only", action="append", default=[], help="substring of a plan file")
+    ap.add_argument("--sweep", action="store_true", help="also the scaling sweep")
+    ap.add_argument("--timeout", type=float, default=None, help="seconds per plan")
+    args = ap.parse_args(argv)
+    binding = SUPER / "binding.toml"
+    results = []
+    for row in ROWS:
+        if args.only and not any(o in row.file for o in args.only):
+            continue
+        r = verify(SUPER / row.file, SUPER / row.env, binding, args.timeout)
+        results.append(
+            {
+                "plan": row.plan,
+                "LOC": lines_of(SUPER / row.file),
+                "verdict": r["verdict"],
+                "paths": r["paths"],
+                "time_s": r["time_s"],
+                "grounding_s": r["grounding_s"],
+                "solving_s": r["solving_s"],
+                "solver_calls": r["solver_calls"],
+                "failing": ", ".join(r["failing"]),
+                "paper LOC": row.paper_loc,
+                "paper verdict": row.paper_verdict,
+                "paper paths": row.paper_paths,
+                "paper s": row.paper_seconds,
+                "speed-up": round(row.paper_seconds / max(r["time_s"], 1e-9), 1),
+                "reasons": "; ".join(r["reasons"]),
+            }
+        )
+        if not args.json:
+            print(f"done: {row.plan}: {r['verdict']} in {r['time_s']} s", file=sys.stderr)
+    sweep = []
+    if args.sweep:
+        scaling = SUPER / "scaling"
+        cases = [(f"shopping_demo_{n}.lisp", f"shopping_{n}.e", n) for n in range(2, 7)]
+        cases += [(f"shelf_filling_{n}.lisp", f"shelf_filling_{n}.e", n) for n in range(3, 6)]
+        for plan, env, n in cases:
+            r = verify(scaling / plan, scaling / env, scaling / "binding.toml", args.timeout)
+            sweep.append(
+                {
+                    "plan": plan,
+                    "objects": n,
+                    **{k: r[k] for k in ("verdict", "paths", "time_s", "solver_calls")},
+                }
+            )
+            if not args.json:
+                print(f"done: {plan}: {r['verdict']} in {r['time_s']} s", file=sys.stderr)
+    if args.json:
+        print(json.dumps(results + [dict(r, sweep=True) for r in sweep], indent=2))
+        return 0
+    print(f"machine: {machine()}")
+    print("Table 1: seecer beside DEC-SEECER (2022); paper times from the paper's machine\n")
+    headers = [
+        "plan",
+        "LOC",
+        "verdict",
+        "paths",
+        "time_s",
+        "grounding_s",
+        "solving_s",
+        "paper LOC",
+        "paper verdict",
+        "paper paths",
+        "paper s",
+        "speed-up",
+    ]
+    print(table(results, headers))
+    for r in results:
+        if r["failing"]:
+            print(f"  {r['plan']}: fails {r['failing']}")
+        if r["reasons"]:
+            print(f"  {r['plan']}: unknown because {r['reasons']}")
+    if sweep:
+        print("\nScaling sweep\n")
+        print(table(sweep, ["plan", "objects", "verdict", "paths", "time_s", "solver_calls"]))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
