@@ -276,8 +276,8 @@ class SymbolicInterpreter(Interpreter):
                 except Exception as exc:  # noqa: BLE001 - kept as a possible outcome
                     result = Failed(exc)
             if isinstance(result, SymChoice):
-                for v, c in result.options:
-                    groups.setdefault(v, []).append(_conj((expr, c)))
+                for v, cond in result.options:
+                    groups.setdefault(v, []).append(_conj((expr, cond)))
             elif isinstance(result, SymBool):
                 groups.setdefault(True, []).append(_conj((expr, result.expr)))
                 groups.setdefault(None, []).append(_conj((expr, result.negate().expr)))
