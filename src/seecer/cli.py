@@ -126,6 +126,17 @@ def _verify(args: argparse.Namespace) -> int:
     return result.verdict.exit_code
 
 
+def _add_include(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "-I",
+        dest="include",
+        action="append",
+        default=[],
+        metavar="DIR",
+        help="directory searched by `load` after the including file's own (repeatable)",
+    )
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="seecer",
@@ -140,14 +151,7 @@ def build_parser() -> argparse.ArgumentParser:
         "its models in the DEC reasoner's format.",
     )
     dec.add_argument("file", help="the .e file")
-    dec.add_argument(
-        "-I",
-        dest="include",
-        action="append",
-        default=[],
-        metavar="DIR",
-        help="directory searched by `load` after the including file's own (repeatable)",
-    )
+    _add_include(dec)
     dec.add_argument(
         "--models", type=int, default=10, metavar="N", help="most models to list (0: all)"
     )
@@ -173,14 +177,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="ground event terms, e.g. Left or PickUp(Robot1,Cup); action i happens at "
         "timepoint i-1",
     )
-    seq.add_argument(
-        "-I",
-        dest="include",
-        action="append",
-        default=[],
-        metavar="DIR",
-        help="directory searched by `load` after the including file's own (repeatable)",
-    )
+    _add_include(seq)
     seq.add_argument(
         "--only",
         action="append",
@@ -224,7 +221,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="TOML file mapping designators and values to DEC symbols "
         "(default: binding.toml beside the environment, if there is one)",
     )
-    ver.add_argument("-I", dest="include", action="append", default=[], metavar="DIR")
+    _add_include(ver)
     ver.add_argument("--only", action="append", default=[], metavar="NAME")
     ver.add_argument("--all", action="store_true", help="collect every counterexample")
     ver.add_argument("--json", action="store_true", help="print one JSON object")

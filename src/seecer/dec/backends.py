@@ -13,7 +13,19 @@ from __future__ import annotations
 from collections.abc import Iterable, Sequence
 from typing import Protocol
 
+import atexit
+import weakref
+
 from pysat.solvers import Solver
+
+_LIVE: weakref.WeakSet = weakref.WeakSet()
+
+
+@atexit.register
+def _close_all() -> None:
+    """Free native solvers before interpreter shutdown tears their module down."""
+    for backend in list(_LIVE):
+        backend.close()
 
 
 class Backend(Protocol):
@@ -37,6 +49,7 @@ class PySatBackend:
         self.solver_name = solver
         self._s = Solver(name=solver, bootstrap_with=list(clauses))
         self.calls = 0
+        _LIVE.add(self)
 
     def add_clause(self, clause: Sequence[int]) -> None:
         self._s.add_clause(list(clause))
@@ -56,7 +69,9 @@ class PySatBackend:
         return list(self._s.get_core() or [])
 
     def close(self) -> None:
-        self._s.delete()
+        if self._s is not None:
+            self._s.delete()
+            self._s = None  # type: ignore[assignment]
 
 
 class Z3Backend:

@@ -77,17 +77,9 @@ class Encoding:
         return self.origins_text[o] if o >= 0 else None
 
 
-def _strip_forall(f: ir.Formula) -> tuple[list[tuple[str, str]], ir.Formula]:
-    variables: list[tuple[str, str]] = []
-    while isinstance(f, ir.FQuant) and f.kind == "forall":
-        variables.extend(f.variables)
-        f = f.body
-    return variables, f
-
-
 def _definitional(f: ir.Formula) -> tuple[list[tuple[str, str]], ir.Formula, list[ir.FAtom]]:
     """Split `[vars] body -> H1 & H2...` (or a bare `H`) into vars, body and head atoms."""
-    variables, body = _strip_forall(f)
+    variables, body = ir.strip_forall(f)
     if isinstance(body, ir.FImp):
         cond, head = body.left, body.right
     else:
@@ -110,7 +102,7 @@ def _clausal_heads(f: ir.Formula, pred: str) -> list[tuple[list, ir.FAtom, ir.Fo
     """
     from seecer.dec.ground import _disjuncts
 
-    variables, body = _strip_forall(f)
+    variables, body = ir.strip_forall(f)
     if isinstance(body, ir.FAtom) and variables:
         return []
     parts = _disjuncts(body, True)

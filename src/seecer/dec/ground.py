@@ -158,8 +158,24 @@ class Grounder:
 
     def defined_value(self, pred: str, args: tuple) -> GF:
         """The disjunction of the bodies of `pred`'s definitions matching `args`."""
-        key = (pred, args)
-        cached = self._def_cache.get(key)
+
+        def compute() -> GF:
+            parts = []
+            for d in self.candidates(pred, args):
+                env: Env = {}
+                if self._unify_all(d.head, args, env):
+                    parts.append(self._definition_body(d, env))
+            return mk_or(parts)
+
+        return self._tracked(self._def_cache, (pred, args), compute)
+
+    def _tracked(self, cache: dict, key: tuple, compute: Callable[[], GF]) -> GF:
+        """A cached ground value that keeps the horizon bookkeeping right.
+
+        The value's layer is replayed into the current instance on a cache hit; a
+        value computed while something lay past the horizon is not cached.
+        """
+        cached = cache.get(key)
         if cached is not None:
             value, layer = cached
             if layer > self.max_time:
@@ -167,16 +183,10 @@ class Grounder:
             return value
         outer_time, outer_trunc = self.max_time, self.truncated
         self.max_time, self.truncated = -1, False
-        parts = []
-        for d in self.candidates(pred, args):
-            env: Env = {}
-            if not self._unify_all(d.head, args, env):
-                continue
-            parts.append(self._definition_body(d, env))
-        result = mk_or(parts)
+        result = compute()
         layer, truncated = self.max_time, self.truncated
         if not truncated:
-            self._def_cache[key] = (result, layer)
+            cache[key] = (result, layer)
         self.max_time = max(outer_time, layer)
         self.truncated = outer_trunc or truncated
         return result
@@ -249,28 +259,16 @@ class Grounder:
 
     def causes(self, pred: str, fluent: ir.Value, time: int) -> GF:
         """{e} Happens(e,time) & pred(e,fluent,time): the events that initiate (...) fluent."""
-        key = (pred, fluent, time)
-        cached = self._cause_cache.get(key)
-        if cached is not None:
-            value, layer = cached
-            if layer > self.max_time:
-                self.max_time = layer
-            return value
-        outer_time, outer_trunc = self.max_time, self.truncated
-        self.max_time, self.truncated = -1, False
-        parts = []
-        for d in self._fluent_candidates(pred, fluent):
-            env: Env = {}
-            if not (self._unify(d.head[1], fluent, env) and self._unify(d.head[2], time, env)):
-                continue
-            parts.append(self._cause_body(d, env))
-        result = mk_or(parts)
-        layer, truncated = self.max_time, self.truncated
-        if not truncated:
-            self._cause_cache[key] = (result, layer)
-        self.max_time = max(outer_time, layer)
-        self.truncated = outer_trunc or truncated
-        return result
+
+        def compute() -> GF:
+            parts = []
+            for d in self._fluent_candidates(pred, fluent):
+                env: Env = {}
+                if self._unify(d.head[1], fluent, env) and self._unify(d.head[2], time, env):
+                    parts.append(self._cause_body(d, env))
+            return mk_or(parts)
+
+        return self._tracked(self._cause_cache, (pred, fluent, time), compute)
 
     def _fluent_candidates(self, pred: str, fluent: ir.Value) -> list[Definition]:
         index = self._fluent_index.get(pred)

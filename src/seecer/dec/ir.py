@@ -184,6 +184,15 @@ def free_vars(f: Formula) -> frozenset[str]:
     return frozenset()
 
 
+def strip_forall(f: Formula) -> tuple[list[tuple[str, str]], Formula]:
+    """The variables of a formula's universal prefix, and the formula under it."""
+    variables: list[tuple[str, str]] = []
+    while isinstance(f, FQuant) and f.kind == "forall":
+        variables.extend(f.variables)
+        f = f.body
+    return variables, f
+
+
 def format_value(v: Value) -> str:
     """Render a ground value the way the DEC reasoner prints it: `Awake(James)`, `3`."""
     if isinstance(v, tuple):

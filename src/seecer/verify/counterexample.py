@@ -38,14 +38,6 @@ def evaluate(g: GF, true: set[int] | frozenset[int], memo: dict[int, bool] | Non
     return value
 
 
-def _strip_forall(f: ir.Formula) -> tuple[list[tuple[str, str]], ir.Formula]:
-    variables: list[tuple[str, str]] = []
-    while isinstance(f, ir.FQuant) and f.kind == "forall":
-        variables.extend(f.variables)
-        f = f.body
-    return variables, f
-
-
 @dataclass
 class Violation:
     """One failing instance of a property."""
@@ -89,7 +81,7 @@ def find_instance(
     Bindings are tried earliest timepoint first (time variables outermost), then
     in the order of each sort's domain. None if no instance fails.
     """
-    variables, body = _strip_forall(prop.formula)
+    variables, body = ir.strip_forall(prop.formula)
     time_vars = [(n, s) for n, s in variables if dom.is_subsort(s, "time")]
     others = [(n, s) for n, s in variables if not dom.is_subsort(s, "time")]
     ordered = time_vars + others
