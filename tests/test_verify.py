@@ -125,3 +125,16 @@ def test_bad_inputs_are_located(tmp_path: Path, capsys) -> None:
     plan.write_text("(defun main (\n")
     assert main(["verify", str(plan), "--env", str(ENV)]) == 2
     assert "p.lisp:1:" in capsys.readouterr().err
+
+
+def test_inconsistent_environment_is_reported_never_safe(tmp_path: Path, capsys) -> None:
+    env = tmp_path / "broken.e"
+    env.write_text(
+        f"load {ENV}\n"
+        "[time] Happens(Clean,time) -> HoldsAt(Dirty(1),time+1) & !HoldsAt(Dirty(1),time+1).\n"
+    )
+    code = main(["verify", str(VAC / "vacuum_mutant_blind.lisp"), "--env", str(env)])
+    err = capsys.readouterr().err
+    assert code == 2
+    assert "contradicts the plan's actions at timepoint 1" in err
+    assert "broken.e:2:1" in err

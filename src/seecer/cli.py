@@ -108,22 +108,51 @@ def _verify(args: argparse.Namespace) -> int:
         if os.path.exists(beside):
             binding_path = beside
             print(f"note: using the binding {os.path.relpath(beside)}", file=sys.stderr)
-    verifier = PlanVerifier(program, dom, Binding.load(binding_path), options)
-    result = verifier.run()
+    verifier = PlanVerifier(program, dom, Binding.load(binding_path), options, domain_path=args.env)
+    result = _run_with_progress(verifier)
     if result.inconsistency is not None:
         data = {"verdict": "inconsistent", "inconsistency": result.inconsistency}
         if args.json:
             print(json.dumps(data, indent=2))
+        core = result.inconsistency.get("core") or []
+        lines = "".join(f"\n  {c}" for c in core)
         raise SeecerError(
             f"the environment contradicts the plan's actions at timepoint "
             f"{result.inconsistency['time']} (actions {result.inconsistency['actions']}): "
-            "every property would hold vacuously; check the model with `seecer sequence`"
+            "every property would hold vacuously"
+            + (f"; these sentences clash:{lines}" if core else "")
         )
     if args.json:
         print(json.dumps(json_report(result), indent=2))
     else:
         print(text_report(result))
     return result.verdict.exit_code
+
+
+def _run_with_progress(verifier):
+    """Run a plan verification, with a live display on a terminal (quiet otherwise)."""
+    if not sys.stderr.isatty():
+        return verifier.run()
+    from rich.console import Console
+    from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
+
+    console = Console(stderr=True)
+    with Progress(
+        SpinnerColumn(),
+        TextColumn("[bold]verifying[/bold] {task.fields[paths]} paths"),
+        TextColumn("depth {task.fields[depth]}"),
+        TextColumn("{task.fields[calls]} solver calls"),
+        TimeElapsedColumn(),
+        console=console,
+        transient=True,
+    ) as progress:
+        task = progress.add_task("verify", total=None, paths=0, depth=0, calls=0)
+
+        def update(paths: int, depth: int, calls: int) -> None:
+            progress.update(task, paths=paths, depth=depth, calls=calls)
+
+        verifier.progress = update
+        return verifier.run()
 
 
 def _add_include(parser: argparse.ArgumentParser) -> None:

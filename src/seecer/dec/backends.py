@@ -10,11 +10,10 @@ keep learned clauses between calls, and report a core over the assumptions.
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
-from typing import Protocol
-
 import atexit
 import weakref
+from collections.abc import Iterable, Sequence
+from typing import Protocol
 
 from pysat.solvers import Solver
 

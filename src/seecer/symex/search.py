@@ -114,8 +114,10 @@ def explore(
     run_path: Callable[[Decider], tuple[PathEnd, Any]],
     limits: Limits,
     stop_on: Callable[[PathRecord], bool] = lambda r: False,
+    on_record: Callable[[Exploration, PathRecord], None] | None = None,
 ) -> Exploration:
-    """Run every path depth-first; `stop_on(record)` ends the search early."""
+    """Run every path depth-first; `stop_on(record)` ends the search early;
+    `on_record` is told of every finished run (for progress displays)."""
     out = Exploration()
     prefix: list[int] = []
     start = _time.perf_counter()
@@ -136,6 +138,8 @@ def explore(
             end, detail = PathEnd.INFEASIBLE, None
         record = PathRecord(end, list(decider.taken), detail)
         out.records.append(record)
+        if on_record is not None:
+            on_record(out, record)
         if stop_on(record):
             out.complete = _exhausted(decider.taken)
             if not out.complete:

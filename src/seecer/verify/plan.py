@@ -237,6 +237,12 @@ class PlanVerifier:
 
     # ------------------------------------------------------------ the search
 
+    progress = None  # a callable(paths, depth, solver_calls), set by a front end
+
+    def _progress_hook(self, ex: Exploration, record: PathRecord) -> None:
+        if self.progress is not None:
+            self.progress(ex.paths, len(record.decisions), self.session.stats.solver_calls)
+
     def run(self) -> PlanResult:
         start = _time.perf_counter()
         self._initial_check()
@@ -247,7 +253,7 @@ class PlanVerifier:
                 return True
             return record.end is PathEnd.VIOLATED and not self.options.all
 
-        exploration = explore(self._run_path, limits, stop)
+        exploration = explore(self._run_path, limits, stop, self._progress_hook)
         total = _time.perf_counter() - start
         verdict = self._verdict(exploration)
         st = self.session.stats
@@ -382,8 +388,26 @@ class PlanVerifier:
                 str(t): [ir.format_value(e) for e in evs] for t, evs in sorted(self.actions.items())
             },
             "path": [p.to_json() for p in self._path(self.decider.taken)],
+            "core": self._clash(),
         }
         raise _Stop(PathEnd.INCONSISTENT, self.inconsistency)
+
+    def _clash(self) -> list[str]:
+        """The source sentences that clash, from a one-shot encoding of the actions."""
+        from seecer.dec.reasoner import load_domain
+        from seecer.verify.sequence import InconsistentSequence, verify_sequence
+
+        steps = [self.actions.get(t, []) for t in range(max(self.actions, default=-1) + 1)]
+        if not self.domain_path or any(len(evs) != 1 for evs in steps):
+            return []
+        texts = [ir.format_value(evs[0]) for evs in steps]
+        try:
+            verify_sequence(load_domain(self.domain_path), texts)
+        except InconsistentSequence as exc:
+            return list(exc.core)
+        except SeecerError:
+            return []
+        return []
 
     # ------------------------------------------------------------ properties
 
