@@ -312,6 +312,7 @@ class PlanVerifier:
             trace = interp.run(self.options.entry, self._inputs())
             self._commit()
             self._check(self.goals, "goal", decider.taken)
+            self._ensure_consistent()
         except _Stop as stop:
             return stop.end, stop.detail
         except StepLimit as exc:
@@ -373,41 +374,49 @@ class PlanVerifier:
 
         if not self.replay.op(("time", step, chosen), apply, horizon_after=step + 1):
             return  # checked when this prefix was first explored
-        self.replay.sync()
-        result = s.solve()
-        if result is False:
-            self._inconsistent(step)
-        if result is None:
-            raise _Stop(PathEnd.UNKNOWN)
+        # No separate consistency call here: a violation found below is a model, and
+        # a path that never meets a model again is checked at its end (or at its next
+        # decision), so an inconsistent path is always reported, never counted as safe.
         self._check(self.safety, "safety", self.decider.taken)
 
+    def _ensure_consistent(self) -> None:
+        """The path so far has a model, or it is reported as an inconsistency."""
+        self.replay.sync()
+        result = self.session.solve()
+        if result is None:
+            raise _Stop(PathEnd.UNKNOWN)
+        if result is False:
+            self._inconsistent(max(self.actions, default=0))
+
     def _inconsistent(self, step: int) -> None:
+        clash, first = self._clash()
         self.inconsistency = {
-            "time": step,
+            "time": first if first is not None else step,
             "actions": {
                 str(t): [ir.format_value(e) for e in evs] for t, evs in sorted(self.actions.items())
             },
             "path": [p.to_json() for p in self._path(self.decider.taken)],
-            "core": self._clash(),
+            "core": clash,
         }
         raise _Stop(PathEnd.INCONSISTENT, self.inconsistency)
 
-    def _clash(self) -> list[str]:
-        """The source sentences that clash, from a one-shot encoding of the actions."""
+    def _clash(self) -> tuple[list[str], int | None]:
+        """The clashing source sentences and the first impossible timepoint, from a
+        one-shot encoding of the path's actions."""
         from seecer.dec.reasoner import load_domain
         from seecer.verify.sequence import InconsistentSequence, verify_sequence
 
         steps = [self.actions.get(t, []) for t in range(max(self.actions, default=-1) + 1)]
         if not self.domain_path or any(len(evs) != 1 for evs in steps):
-            return []
+            return [], None
         texts = [ir.format_value(evs[0]) for evs in steps]
         try:
             verify_sequence(load_domain(self.domain_path), texts)
         except InconsistentSequence as exc:
-            return list(exc.core)
+            return list(exc.core), exc.time
         except SeecerError:
-            return []
-        return []
+            return [], None
+        return [], None
 
     # ------------------------------------------------------------ properties
 
@@ -551,6 +560,8 @@ class PlanVerifier:
             if excluded is None:
                 break
         result = [o for o in options if o in found]
+        if not result:
+            self._ensure_consistent()  # no option at all: is the path itself possible?
         self._options_cache[key] = result
         return result
 
