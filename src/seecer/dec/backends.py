@@ -39,6 +39,18 @@ class Backend(Protocol):
     def close(self) -> None: ...
 
 
+class ModelView:
+    """`v in view` is True when variable v is true in a DIMACS model list."""
+
+    __slots__ = ("model",)
+
+    def __init__(self, model: list[int]) -> None:
+        self.model = model
+
+    def __contains__(self, v: int) -> bool:
+        return 0 < v <= len(self.model) and self.model[v - 1] > 0
+
+
 class PySatBackend:
     """A PySAT solver used incrementally (clauses added between calls)."""
 
@@ -63,6 +75,10 @@ class PySatBackend:
     def true_vars(self) -> set[int]:
         model = self._s.get_model() or []
         return {lit for lit in model if lit > 0}
+
+    def model_view(self) -> ModelView:
+        """The last model as a read-only set of true variables (no copy)."""
+        return ModelView(self._s.get_model() or [])
 
     def core(self) -> list[int]:
         return list(self._s.get_core() or [])
@@ -137,6 +153,9 @@ class Z3Backend:
             if self._z3.is_true(m.eval(b, model_completion=True)):
                 out.add(v)
         return out
+
+    def model_view(self) -> set[int]:
+        return self.true_vars()
 
     def model(self):
         """The last z3 model (for reading plan variables)."""

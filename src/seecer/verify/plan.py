@@ -547,7 +547,7 @@ class PlanVerifier:
                 raise _Stop(PathEnd.UNKNOWN)
             if not result:
                 break
-            true = s.backend.true_vars()
+            true = s.backend.model_view()
             hit = [o for o in open_ if evaluate(built[o], true)]
             if not hit:
                 break
