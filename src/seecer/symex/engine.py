@@ -36,6 +36,7 @@ class SymWorld(Protocol):
 
 
 NOT_HANDLED = object()
+_MISS = object()
 LIFT_LIMIT = 512
 
 
@@ -123,11 +124,19 @@ class SymbolicInterpreter(Interpreter):
     """One run of a plan along the path the oracle's choices determine."""
 
     def __init__(
-        self, program: c.Program, world: SymWorld, oracle: Oracle, max_steps: int = 100_000
+        self,
+        program: c.Program,
+        world: SymWorld,
+        oracle: Oracle,
+        max_steps: int = 100_000,
+        cache: dict | None = None,
     ) -> None:
         super().__init__(program, world, max_steps)  # type: ignore[arg-type]
         self.oracle = oracle
         self.sym_world = world
+        # Symbolic natives are pure functions of their arguments: their results are
+        # shared by every run of a search (runs replay the same computations).
+        self.cache: dict = cache if cache is not None else {}
 
     # ------------------------------------------------------------ concretization
 
@@ -197,13 +206,26 @@ class SymbolicInterpreter(Interpreter):
     def apply(self, fn: Any, args: list[Any], span: Span | None) -> Any:
         name = fn.name if hasattr(fn, "name") and not isinstance(fn, str) else fn
         if isinstance(name, str) and name not in self.program.functions:
-            handled = self._symbolic_native(name, args)
-            if handled is not NOT_HANDLED:
-                return handled
+            symbolic = any(is_symbolic(a) or _nested_symbolic(a) for a in args)
+            if symbolic:
+                key = (name, tuple(args))
+                try:
+                    handled = self.cache.get(key, _MISS)
+                except TypeError:
+                    key, handled = None, _MISS
+                if handled is _MISS:
+                    handled = self._symbolic_native(name, args)
+                    if (
+                        handled is NOT_HANDLED
+                        and name not in _STRUCTURAL
+                        and any(is_symbolic(a) for a in args)
+                    ):
+                        handled = self._lift(fn, name, args, span)
+                    if key is not None:
+                        self.cache[key] = handled
+                if handled is not NOT_HANDLED:
+                    return handled
             if name not in _STRUCTURAL and any(is_symbolic(a) for a in args):
-                lifted = self._lift(fn, name, args, span)
-                if lifted is not NOT_HANDLED:
-                    return lifted
                 args = [self.concrete(a, span) for a in args]
             elif name not in _STRUCTURAL:
                 args = [self.concrete(a, span) for a in args]

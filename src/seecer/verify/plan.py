@@ -175,6 +175,7 @@ class PlanVerifier:
         self.returnval = dom.symbols.get("ReturnVal")
         self._viol_cache: dict[tuple, GF] = {}
         self._options_cache: dict[tuple, list] = {}
+        self._native_cache: dict = {}
         self.counterexamples: list[PlanCounterexample] = []
         self.reasons: list[str] = []
         self.inconsistency: Any = None
@@ -307,7 +308,9 @@ class PlanVerifier:
         self.actions: dict[int, list[tuple]] = {}
         self.pending: tuple[int, list[tuple]] | None = None
         world = _World(self)
-        interp = SymbolicInterpreter(self.program, world, _Oracle(self), self.options.max_steps)
+        interp = SymbolicInterpreter(
+            self.program, world, _Oracle(self), self.options.max_steps, self._native_cache
+        )
         try:
             trace = interp.run(self.options.entry, self._inputs())
             self._commit()
