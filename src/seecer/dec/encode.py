@@ -118,17 +118,7 @@ def _clausal_heads(f: ir.Formula, pred: str) -> list[tuple[list, ir.FAtom, ir.Fo
 
 
 def _mentions(f: ir.Formula, preds: set[str]) -> bool:
-    if isinstance(f, ir.FAtom):
-        return f.pred in preds
-    if isinstance(f, ir.FNot):
-        return _mentions(f.operand, preds)
-    if isinstance(f, (ir.FAnd, ir.FOr)):
-        return any(_mentions(p, preds) for p in f.parts)
-    if isinstance(f, (ir.FImp, ir.FIff)):
-        return _mentions(f.left, preds) or _mentions(f.right, preds)
-    if isinstance(f, ir.FQuant):
-        return _mentions(f.body, preds)
-    return False
+    return any(isinstance(g, ir.FAtom) and g.pred in preds for g in ir.subformulas(f))
 
 
 class Encoder:

@@ -184,6 +184,45 @@ def free_vars(f: Formula) -> frozenset[str]:
     return frozenset()
 
 
+def subformulas(f: Formula):
+    """Every formula node of f, f itself first (depth first)."""
+    yield f
+    if isinstance(f, FNot):
+        yield from subformulas(f.operand)
+    elif isinstance(f, (FAnd, FOr)):
+        for p in f.parts:
+            yield from subformulas(p)
+    elif isinstance(f, (FImp, FIff)):
+        yield from subformulas(f.left)
+        yield from subformulas(f.right)
+    elif isinstance(f, FQuant):
+        yield from subformulas(f.body)
+
+
+def subterms(t: Term):
+    """Every term node of t, t itself first."""
+    yield t
+    if isinstance(t, (TCtor, TFunc)):
+        for a in t.args:
+            yield from subterms(a)
+    elif isinstance(t, TArith):
+        yield from subterms(t.left)
+        yield from subterms(t.right)
+    elif isinstance(t, TNeg):
+        yield from subterms(t.operand)
+
+
+def terms_of(f: Formula):
+    """Every term node occurring in the atoms and comparisons of f."""
+    for g in subformulas(f):
+        if isinstance(g, FAtom):
+            for a in g.args:
+                yield from subterms(a)
+        elif isinstance(g, FCmp):
+            yield from subterms(g.left)
+            yield from subterms(g.right)
+
+
 def strip_forall(f: Formula) -> tuple[list[tuple[str, str]], Formula]:
     """The variables of a formula's universal prefix, and the formula under it."""
     variables: list[tuple[str, str]] = []

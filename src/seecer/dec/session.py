@@ -107,84 +107,28 @@ def _time_as_data(dom: Domain) -> bool:
 
 def _mentions_time(f: ir.Formula, dom: Domain) -> bool:
     """Does a formula have any time-sorted argument or quantified time variable?"""
-    if isinstance(f, ir.FAtom):
-        sym = dom.symbols[f.pred]
-        return "time" in sym.arg_sorts or any(_term_time(a, dom) for a in f.args)
-    if isinstance(f, ir.FCmp):
-        return _term_time(f.left, dom) or _term_time(f.right, dom)
-    if isinstance(f, ir.FNot):
-        return _mentions_time(f.operand, dom)
-    if isinstance(f, (ir.FAnd, ir.FOr)):
-        return any(_mentions_time(p, dom) for p in f.parts)
-    if isinstance(f, (ir.FImp, ir.FIff)):
-        return _mentions_time(f.left, dom) or _mentions_time(f.right, dom)
-    if isinstance(f, ir.FQuant):
-        return any(s == "time" for _, s in f.variables) or _mentions_time(f.body, dom)
-    return False
-
-
-def _term_time(t: ir.Term, dom: Domain) -> bool:
-    if isinstance(t, ir.TEnd):
-        return True
-    if isinstance(t, ir.TVar):
-        return t.sort == "time"
-    if isinstance(t, (ir.TCtor, ir.TFunc)):
-        sym = dom.symbols[t.name]
-        return "time" in sym.arg_sorts or any(_term_time(a, dom) for a in t.args)
-    if isinstance(t, ir.TArith):
-        return _term_time(t.left, dom) or _term_time(t.right, dom)
-    if isinstance(t, ir.TNeg):
-        return _term_time(t.operand, dom)
+    for g in ir.subformulas(f):
+        if isinstance(g, ir.FAtom) and "time" in dom.symbols[g.pred].arg_sorts:
+            return True
+        if isinstance(g, ir.FQuant) and any(s == "time" for _, s in g.variables):
+            return True
+    for t in ir.terms_of(f):
+        if isinstance(t, ir.TEnd) or (isinstance(t, ir.TVar) and t.sort == "time"):
+            return True
+        if isinstance(t, (ir.TCtor, ir.TFunc)) and "time" in dom.symbols[t.name].arg_sorts:
+            return True
     return False
 
 
 def _horizon_dependent(f: ir.Formula) -> bool:
-    """Does a quantifier below the top-level universal prefix range over time?"""
-    body = f
-    while isinstance(body, ir.FQuant) and body.kind == "forall":
-        body = body.body
-
-    def walk(g: ir.Formula) -> bool:
-        if isinstance(g, ir.FQuant):
-            if any(s == "time" for _, s in g.variables):
-                return True
-            return walk(g.body)
-        if isinstance(g, ir.FNot):
-            return walk(g.operand)
-        if isinstance(g, (ir.FAnd, ir.FOr)):
-            return any(walk(p) for p in g.parts)
-        if isinstance(g, (ir.FImp, ir.FIff)):
-            return walk(g.left) or walk(g.right)
-        return False
-
-    return walk(body) or _mentions_end(f)
-
-
-def _mentions_end(f: ir.Formula) -> bool:
-    def term(t: ir.Term) -> bool:
-        if isinstance(t, ir.TEnd):
-            return True
-        if isinstance(t, (ir.TCtor, ir.TFunc)):
-            return any(term(a) for a in t.args)
-        if isinstance(t, ir.TArith):
-            return term(t.left) or term(t.right)
-        if isinstance(t, ir.TNeg):
-            return term(t.operand)
-        return False
-
-    if isinstance(f, ir.FAtom):
-        return any(term(a) for a in f.args)
-    if isinstance(f, ir.FCmp):
-        return term(f.left) or term(f.right)
-    if isinstance(f, ir.FNot):
-        return _mentions_end(f.operand)
-    if isinstance(f, (ir.FAnd, ir.FOr)):
-        return any(_mentions_end(p) for p in f.parts)
-    if isinstance(f, (ir.FImp, ir.FIff)):
-        return _mentions_end(f.left) or _mentions_end(f.right)
-    if isinstance(f, ir.FQuant):
-        return _mentions_end(f.body)
-    return False
+    """Does a quantifier below the top-level universal prefix range over time, or does
+    the formula mention `End`?"""
+    _, body = ir.strip_forall(f)
+    nested_time = any(
+        isinstance(g, ir.FQuant) and any(s == "time" for _, s in g.variables)
+        for g in ir.subformulas(body)
+    )
+    return nested_time or any(isinstance(t, ir.TEnd) for t in ir.terms_of(f))
 
 
 class Session:
