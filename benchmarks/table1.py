@@ -1,11 +1,12 @@
 """The paper's Table 1 beside seecer's: the six supermarket plans, verified.
 
-    python benchmarks/table1.py [--json] [--only NAME]... [--sweep] [--timeout S]
+    python benchmarks/table1.py [--json] [--only NAME]... [--sweep] [--timeout S] [--jobs N]
 
 For each plan: lines of the plan, verdict, paths, total time, time grounding /
 encoding, solver time, and the paper's figures (DEC-SEECER, 2022) next to them
 with the speed-up. `--sweep` adds the scaling sweep: Shopping Demo with 2..6
-objects and Shelf Filling with 3..5 (examples/supermarket/scaling/).
+objects and Shelf Filling with 3..5 (examples/supermarket/scaling/). `--jobs N`
+searches each plan with N worker processes (`seecer verify --jobs`).
 Verdicts come from the environment and the plans only: each run is a plain
 `verify_plan` call; the expected column is printed for comparison, not used.
 """
@@ -75,11 +76,11 @@ def lines_of(path: Path) -> int:
     )
 
 
-def verify(plan: Path, env: Path, binding: Path, timeout: float | None) -> dict:
+def verify(plan: Path, env: Path, binding: Path, timeout: float | None, jobs: int = 1) -> dict:
     start = time.perf_counter()
     program = load_plan(str(plan))
     dom = load_domain(str(env))
-    options = PlanOptions(timeout=timeout)
+    options = PlanOptions(timeout=timeout, jobs=jobs)
     result = PlanVerifier(program, dom, Binding.load(str(binding)), options).run()
     total = time.perf_counter() - start
     failing = sorted(
@@ -130,16 +131,18 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--only", action="append", default=[], help="substring of a plan file")
     ap.add_argument("--sweep", action="store_true", help="also the scaling sweep")
     ap.add_argument("--timeout", type=float, default=None, help="seconds per plan")
+    ap.add_argument("--jobs", type=int, default=1, help="worker processes per plan")
     args = ap.parse_args(argv)
     binding = SUPER / "binding.toml"
     results = []
     for row in ROWS:
         if args.only and not any(o in row.file for o in args.only):
             continue
-        r = verify(SUPER / row.file, SUPER / row.env, binding, args.timeout)
+        r = verify(SUPER / row.file, SUPER / row.env, binding, args.timeout, args.jobs)
         results.append(
             {
                 "plan": row.plan,
+                "jobs": args.jobs,
                 "LOC": lines_of(SUPER / row.file),
                 "verdict": r["verdict"],
                 "paths": r["paths"],
@@ -164,11 +167,14 @@ def main(argv: list[str] | None = None) -> int:
         cases = [(f"shopping_demo_{n}.lisp", f"shopping_{n}.e", n) for n in range(2, 7)]
         cases += [(f"shelf_filling_{n}.lisp", f"shelf_filling_{n}.e", n) for n in range(3, 6)]
         for plan, env, n in cases:
-            r = verify(scaling / plan, scaling / env, scaling / "binding.toml", args.timeout)
+            r = verify(
+                scaling / plan, scaling / env, scaling / "binding.toml", args.timeout, args.jobs
+            )
             sweep.append(
                 {
                     "plan": plan,
                     "objects": n,
+                    "jobs": args.jobs,
                     **{k: r[k] for k in ("verdict", "paths", "time_s", "solver_calls")},
                 }
             )
@@ -177,7 +183,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.json:
         print(json.dumps(results + [dict(r, sweep=True) for r in sweep], indent=2))
         return 0
-    print(f"machine: {machine()}")
+    print(f"machine: {machine()}; --jobs {args.jobs}")
     print("Table 1: seecer beside DEC-SEECER (2022); paper times from the paper's machine\n")
     headers = [
         "plan",

@@ -138,3 +138,79 @@ def test_inconsistent_environment_is_reported_never_safe(tmp_path: Path, capsys)
     assert code == 2
     assert "contradicts the plan's actions at timepoint 1" in err
     assert "broken.e:2:1" in err
+
+
+# ---------------------------------------------------------------- several processes
+
+SUPER = ROOT / "examples" / "supermarket"
+
+
+def _run(plan: Path, env: Path, **opts):
+    from seecer.dec.reasoner import load_domain
+    from seecer.verify.binding import Binding
+    from seecer.verify.plan import PlanOptions, PlanVerifier, load_plan
+
+    binding = env.parent / "binding.toml"
+    verifier = PlanVerifier(
+        load_plan(str(plan)),
+        load_domain(str(env)),
+        Binding.load(str(binding) if binding.exists() else None),
+        PlanOptions(**opts),
+        domain_path=str(env),
+    )
+    return verifier.run()
+
+
+def _answer(result) -> tuple:
+    """What --jobs must not change: verdict, paths, and each counterexample's path,
+    actions and failing instances (the model may differ where the path leaves it open)."""
+    cxs = [
+        (
+            [p.what for p in cx.path],
+            cx.actions,
+            [(v.property, v.instance_text(), v.time) for v in cx.counterexample.violations],
+        )
+        for cx in result.counterexamples
+    ]
+    ends = [r.end for r in result.exploration.records]
+    return result.verdict, result.paths, ends, cxs, result.exploration.complete
+
+
+@pytest.mark.parametrize("plan", sorted(PLANS))
+@pytest.mark.parametrize("collect_all", [False, True])
+def test_jobs_give_the_sequential_answer(plan: str, collect_all: bool) -> None:
+    one = _run(VAC / plan, ENV, all=collect_all)
+    for split_at in (0, 1, 2):
+        two = _run(VAC / plan, ENV, all=collect_all, jobs=2, split_at=split_at)
+        assert _answer(two) == _answer(one), split_at
+
+
+def test_jobs_on_a_supermarket_mutant() -> None:
+    plan, env = SUPER / "shelf_filling_mod2.lisp", SUPER / "shelf_filling.e"
+    one = _run(plan, env)
+    two = _run(plan, env, jobs=2, split_at=2)
+    assert one.verdict is Verdict.UNSAFE
+    assert _answer(two) == _answer(one)
+
+
+def test_choice_values_the_environment_leaves_open(tmp_path: Path, capsys) -> None:
+    """ReturnVal(place) unconstrained: models with no value (or several) must not
+    hide a value that some model takes (here C, which breaks NeverC)."""
+    env = tmp_path / "look.e"
+    env.write_text(
+        "load foundations/Root.e\nload foundations/EC.e\n"
+        "sort place\nplace A, B, C\nevent Look\nevent Go(place)\n"
+        "fluent ReturnVal(place)\nfluent At(place)\n"
+        "[place,time] Initiates(Go(place),At(place),time).\n"
+        "safety NeverC: [time] !HoldsAt(At(C),time).\n!HoldsAt(At(C),0).\n"
+    )
+    plan = tmp_path / "look.lisp"
+    plan.write_text(
+        "(defun main ()\n"
+        "  (let ((?p (exe:perform (desig:a motion (type look)))))\n"
+        "    (exe:perform (desig:an action (type go) (place ?p)))))\n"
+    )
+    code, data = verify_json(capsys, str(plan), "--env", str(env), "--all")
+    assert code == 1
+    assert [cx["actions"] for cx in data["counterexamples"]] == [{"0": ["Look()"], "1": ["Go(C)"]}]
+    assert data["paths"] == 3  # Go(A), Go(B), Go(C)

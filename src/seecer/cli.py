@@ -70,6 +70,23 @@ def _sequence(args: argparse.Namespace) -> int:
     return result.verdict.exit_code
 
 
+def _jobs(jobs: int, backend: str) -> int:
+    """Worker processes for `verify --jobs`: forked workers share the grounded
+    session, so they need `fork` (Linux, macOS) and the PySAT back end."""
+    from seecer.verify import parallel
+
+    if jobs < 0:
+        raise SeecerError("--jobs: give a number of processes (0: one per core)")
+    n = parallel.default_jobs() if jobs == 0 else jobs
+    if n > 1 and (backend != "pysat" or not parallel.can_fork()):
+        print(
+            "note: --jobs needs the pysat back end and fork(); searching in one process",
+            file=sys.stderr,
+        )
+        return 1
+    return n
+
+
 def _verify(args: argparse.Namespace) -> int:
     from seecer.dec.reasoner import load_domain
     from seecer.verify.binding import Binding
@@ -101,6 +118,7 @@ def _verify(args: argparse.Namespace) -> int:
         timeout=args.timeout,
         backend=args.backend,
         solver=args.solver,
+        jobs=_jobs(args.jobs, args.backend),
     )
     binding_path = args.binding
     if binding_path is None:
@@ -260,6 +278,13 @@ def build_parser() -> argparse.ArgumentParser:
     ver.add_argument("--timeout", type=float, default=None, metavar="SECONDS")
     ver.add_argument("--backend", choices=["pysat", "z3"], default="pysat")
     ver.add_argument("--solver", default="cadical153", help="PySAT solver name")
+    ver.add_argument(
+        "--jobs",
+        type=int,
+        default=1,
+        metavar="N",
+        help="search with N worker processes (0: one per core); same answer, less time",
+    )
     ver.set_defaults(func=_verify)
     return parser
 

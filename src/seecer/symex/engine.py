@@ -20,7 +20,17 @@ from seecer.cpl import core as c
 from seecer.cpl.interp import Env, Interpreter, Performed
 from seecer.cpl.values import DesignatorValue, Pose, Vec3
 from seecer.dec.syntax import Span
-from seecer.symex.values import SymBool, SymChoice, is_symbolic
+from seecer.symex.values import (
+    FALSE,
+    TRUE,
+    Expr,
+    SymBool,
+    SymChoice,
+    conj,
+    disj,
+    is_symbolic,
+    negation,
+)
 
 
 class Oracle(Protocol):
@@ -88,36 +98,18 @@ def _nested_symbolic(value: Any) -> bool:
     return isinstance(value, tuple) and any(is_symbolic(v) or _nested_symbolic(v) for v in value)
 
 
-def _conj(parts: tuple) -> tuple:
-    parts = tuple(p for p in parts if p != ("const", True))
-    if any(p == ("const", False) for p in parts):
-        return ("const", False)
-    if not parts:
-        return ("const", True)
-    return parts[0] if len(parts) == 1 else ("and", parts)
-
-
-def _disj(parts) -> tuple:
-    parts = tuple(p for p in parts if p != ("const", False))
-    if any(p == ("const", True) for p in parts):
-        return ("const", True)
-    if not parts:
-        return ("const", False)
-    return parts[0] if len(parts) == 1 else ("or", parts)
-
-
-def _choice(options: list[tuple[Any, tuple]], origin: str) -> Any:
+def _choice(options: list[tuple[Any, Expr]], origin: str) -> Any:
     """A SymChoice over the options that are not trivially impossible (merged by value)."""
-    merged: dict[Any, list[tuple]] = {}
+    merged: dict[Any, list[Expr]] = {}
     for value, cond in options:
-        if cond == ("const", False):
+        if cond is FALSE:
             continue
         merged.setdefault(value, []).append(cond)
     if len(merged) == 1:
         ((value, conds),) = merged.items()
-        if _disj(conds) == ("const", True):
+        if disj(conds) is TRUE:
             return value
-    return SymChoice("value", tuple((v, _disj(c)) for v, c in merged.items()), origin)
+    return SymChoice("value", tuple((v, disj(c)) for v, c in merged.items()), origin)
 
 
 class SymbolicInterpreter(Interpreter):
@@ -174,8 +166,7 @@ class SymbolicInterpreter(Interpreter):
         if isinstance(value, SymChoice):
             failed = [cond for v, cond in value.options if isinstance(v, Failed)]
             if failed:
-                expr = failed[0] if len(failed) == 1 else ("or", tuple(failed))
-                if self.oracle.truth(SymBool(expr, value.origin), span):
+                if self.oracle.truth(SymBool(disj(failed), value.origin), span):
                     return bool(self.concrete(value, span))
                 value = SymChoice(
                     value.sort,
@@ -187,8 +178,7 @@ class SymbolicInterpreter(Interpreter):
                 return True
             if not truthy:
                 return False
-            expr = truthy[0] if len(truthy) == 1 else ("or", tuple(truthy))
-            return self.oracle.truth(SymBool(expr, value.origin), span)
+            return self.oracle.truth(SymBool(disj(truthy), value.origin), span)
         return value is not None and value is not False
 
     # ------------------------------------------------------------ overridden forms
@@ -256,7 +246,7 @@ class SymbolicInterpreter(Interpreter):
         Falls back to splitting when there are too many combinations, a result is
         not hashable, or some combination fails.
         """
-        choices: list[list[tuple[Any, tuple]]] = []
+        choices: list[list[tuple[Any, Expr]]] = []
         size = 1
         for a in args:
             if isinstance(a, SymChoice):
@@ -266,20 +256,17 @@ class SymbolicInterpreter(Interpreter):
             elif isinstance(a, tuple) and any(is_symbolic(x) for x in a):
                 return NOT_HANDLED
             else:
-                opts = [(a, ("const", True))]
+                opts = [(a, TRUE)]
             size *= len(opts)
             if size > LIFT_LIMIT:
                 return NOT_HANDLED
             choices.append(opts)
-        groups: dict[Any, list[tuple]] = {}
+        groups: dict[Any, list[Expr]] = {}
         import itertools
 
         for combo in itertools.product(*choices):
             values = [v for v, _ in combo]
-            conds = tuple(c for _, c in combo if c != ("const", True))
-            expr = (
-                ("const", True) if not conds else (conds[0] if len(conds) == 1 else ("and", conds))
-            )
+            expr = conj(c for _, c in combo)
             failed = next((v for v in values if isinstance(v, Failed)), None)
             if failed is not None:
                 groups.setdefault(failed, []).append(expr)
@@ -299,10 +286,10 @@ class SymbolicInterpreter(Interpreter):
                     result = Failed(exc)
             if isinstance(result, SymChoice):
                 for v, cond in result.options:
-                    groups.setdefault(v, []).append(_conj((expr, cond)))
+                    groups.setdefault(v, []).append(conj((expr, cond)))
             elif isinstance(result, SymBool):
-                groups.setdefault(True, []).append(_conj((expr, result.expr)))
-                groups.setdefault(None, []).append(_conj((expr, result.negate().expr)))
+                groups.setdefault(True, []).append(conj((expr, result.expr)))
+                groups.setdefault(None, []).append(conj((expr, result.negate().expr)))
             else:
                 groups.setdefault(result, []).append(expr)
             if len(groups) > LIFT_LIMIT:
@@ -312,17 +299,12 @@ class SymbolicInterpreter(Interpreter):
             return next(iter(groups))
         options = []
         for result, exprs in groups.items():
-            if any(e == ("const", True) for e in exprs):
-                cond: tuple = ("const", True)
-            else:
-                cond = exprs[0] if len(exprs) == 1 else ("or", tuple(exprs))
-            options.append((result, cond))
+            options.append((result, disj(exprs)))
         if all(r is None or r is True or r is False for r, _ in options) and not any(
             isinstance(r, Failed) for r, _ in options
         ):
             truthy = [c for r, c in options if r is not None and r is not False]
-            expr = truthy[0] if len(truthy) == 1 else ("or", tuple(truthy))
-            return SymBool(expr, origin)
+            return SymBool(disj(truthy), origin)
         return SymChoice("value", tuple(options), origin)
 
     def _symbolic_native(self, name: str, args: Sequence[Any]) -> Any:
@@ -336,7 +318,7 @@ class SymbolicInterpreter(Interpreter):
                     return None
                 if any(isinstance(v, Failed) for v, _ in a.options):
                     return NOT_HANDLED
-                return SymBool(_disj(nil), a.origin)
+                return SymBool(disj(nil), a.origin)
         if name in _EQUALITY and len(args) == 2:
             a, b = args
             if isinstance(b, SymChoice) and not is_symbolic(a):
@@ -353,14 +335,14 @@ class SymbolicInterpreter(Interpreter):
                 return self._remove(x, lst)
         return NOT_HANDLED
 
-    def _equal(self, a: Any, b: Any) -> tuple | None:
+    def _equal(self, a: Any, b: Any) -> Expr | None:
         """A SymBool expression for a = b (EQL), or None when it cannot be built."""
         from seecer.cpl.natives import eql
 
         if isinstance(a, SymBool) or isinstance(b, SymBool):
             return None
         if not is_symbolic(a) and not is_symbolic(b):
-            return ("const", bool(eql(a, b)))
+            return TRUE if eql(a, b) else FALSE
         if isinstance(b, SymChoice) and not is_symbolic(a):
             a, b = b, a
         if isinstance(a, SymChoice) and not is_symbolic(b):
@@ -372,21 +354,21 @@ class SymbolicInterpreter(Interpreter):
                     if isinstance(va, Failed) or isinstance(vb, Failed):
                         return None
                     if eql(va, vb):
-                        parts.append(_conj((ca, cb)))
-            return _disj(parts) if parts else ("const", False)
+                        parts.append(conj((ca, cb)))
+            return disj(parts)
         return None
 
     def _member(self, x: Any, lst: tuple) -> Any:
         """(member x lst) with symbolic values: the tail at the first equal element, or NIL."""
         options = []
-        earlier: list[tuple] = []
+        earlier: list[Expr] = []
         for i, e in enumerate(lst):
             eq = self._equal(x, e)
             if eq is None:
                 return NOT_HANDLED
-            options.append((lst[i:], _conj((eq, *[("not", d) for d in earlier]))))
+            options.append((lst[i:], conj((eq, *[negation(d) for d in earlier]))))
             earlier.append(eq)
-        options.append((None, _conj(tuple(("not", d) for d in earlier))))
+        options.append((None, conj(negation(d) for d in earlier)))
         return _choice(options, "(member ...)")
 
     def _remove(self, x: Any, lst: tuple) -> Any:
@@ -402,9 +384,7 @@ class SymbolicInterpreter(Interpreter):
         options = []
         for removed in itertools.product((False, True), repeat=len(lst)):
             kept = tuple(e for e, r in zip(lst, removed, strict=True) if not r)
-            cond = _conj(
-                tuple(eq if r else ("not", eq) for eq, r in zip(eqs, removed, strict=True))
-            )
+            cond = conj(eq if r else negation(eq) for eq, r in zip(eqs, removed, strict=True))
             options.append((kept or None, cond))
         return _choice(options, "(remove ...)")
 

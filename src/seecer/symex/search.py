@@ -36,6 +36,10 @@ class Infeasible(Exception):
     """The option chosen on replay has no model: abandon the run."""
 
 
+class Split(Exception):
+    """The run reached the branching depth where the search is split into tasks."""
+
+
 @dataclass
 class Decision:
     label: str
@@ -51,6 +55,8 @@ class Decider:
 
     prefix: Sequence[int]
     taken: list[Decision] = field(default_factory=list)
+    split_at: int | None = None  # raise Split before the path branches once more than this
+    branchings: int = 0
 
     def choose(
         self,
@@ -65,12 +71,18 @@ class Decider:
             raise Infeasible()
         if k < len(self.prefix):
             i = self.prefix[k]
+            if len(options) > 1:
+                self.branchings += 1
             if k == len(self.prefix) - 1 and feasible(options[i]) is False:
                 # The new branch point of this run: its option may have no model.
                 self.taken.append(Decision(label, len(options), i, span, describe(options[i])))
                 raise Infeasible()
             self.taken.append(Decision(label, len(options), i, span, describe(options[i])))
             return i
+        if self.split_at is not None and len(options) > 1:
+            if self.branchings >= self.split_at:
+                raise Split()
+            self.branchings += 1
         for i, opt in enumerate(options):
             if feasible(opt) is not False:
                 self.taken.append(Decision(label, len(options), i, span, describe(opt)))
@@ -89,6 +101,7 @@ class PathRecord:
 class Limits:
     max_paths: int = 10_000
     timeout: float | None = None
+    cancelled: Callable[[], bool] | None = None  # polled before every run
 
 
 @dataclass
@@ -97,6 +110,9 @@ class Exploration:
     complete: bool = True
     stop_reason: str = ""
     runs: int = 0
+    # Subtrees left to other explorations (split_at): (how many records came
+    # before it in depth-first order, the prefix of choices that roots it).
+    tasks: list[tuple[int, list[int]]] = field(default_factory=list)
 
     def count(self, end: PathEnd) -> int:
         return sum(1 for r in self.records if r.end is end)
@@ -115,11 +131,21 @@ def explore(
     limits: Limits,
     stop_on: Callable[[PathRecord], bool] = lambda r: False,
     on_record: Callable[[Exploration, PathRecord], None] | None = None,
+    root: Sequence[int] = (),
+    split_at: int | None = None,
 ) -> Exploration:
     """Run every path depth-first; `stop_on(record)` ends the search early;
-    `on_record` is told of every finished run (for progress displays)."""
+    `on_record` is told of every finished run (for progress displays).
+
+    With `root`, only the paths that begin with those choices are explored (one
+    task of a split search). With `split_at`, a run that would branch a
+    `split_at`+1-th time is not followed: its subtree becomes a task in
+    `Exploration.tasks`, in depth-first order, for another exploration; the
+    records plus the tasks' explorations cover exactly the paths of the whole.
+    """
     out = Exploration()
-    prefix: list[int] = []
+    floor = len(root)
+    prefix: list[int] = list(root)
     start = _time.perf_counter()
     while True:
         if out.paths >= limits.max_paths:
@@ -130,34 +156,43 @@ def explore(
             out.complete = False
             out.stop_reason = f"timeout after {limits.timeout:g} s"
             return out
-        decider = Decider(prefix)
+        if limits.cancelled is not None and limits.cancelled():
+            out.complete = False
+            out.stop_reason = "cancelled"
+            return out
+        decider = Decider(prefix, split_at=split_at)
         out.runs += 1
         try:
             end, detail = run_path(decider)
         except Infeasible:
             end, detail = PathEnd.INFEASIBLE, None
+        except Split:
+            out.tasks.append((len(out.records), [d.chosen for d in decider.taken]))
+            nxt = _backtrack(decider.taken, floor)
+            if nxt is None:
+                return out
+            prefix = nxt
+            continue
         record = PathRecord(end, list(decider.taken), detail)
         out.records.append(record)
         if on_record is not None:
             on_record(out, record)
         if stop_on(record):
-            out.complete = _exhausted(decider.taken)
+            out.complete = _backtrack(decider.taken, floor) is None
             if not out.complete:
                 out.stop_reason = "stopped at the first counterexample"
             return out
-        nxt = _backtrack(decider.taken)
+        nxt = _backtrack(decider.taken, floor)
         if nxt is None:
             return out
         prefix = nxt
 
 
-def _backtrack(taken: list[Decision]) -> list[int] | None:
-    for k in range(len(taken) - 1, -1, -1):
+def _backtrack(taken: list[Decision], floor: int = 0) -> list[int] | None:
+    """The prefix of the next run: the deepest decision (at or below `floor`) with
+    an untried option, moved on to that option."""
+    for k in range(len(taken) - 1, floor - 1, -1):
         d = taken[k]
         if d.chosen + 1 < d.options:
             return [x.chosen for x in taken[:k]] + [d.chosen + 1]
     return None
-
-
-def _exhausted(taken: list[Decision]) -> bool:
-    return _backtrack(taken) is None

@@ -4,11 +4,17 @@ A symbolic value never holds solver variables directly: it is built from ground
 atom keys, and `build(session)` turns it into a ground formula of that
 session. So it stays meaningful when a session is re-ground (time-as-data
 domains) and equal values have equal identities (used to replay paths).
+
+Conditions are hash-consed `Expr` nodes: equal conditions are the same object,
+their hash is computed once, and equality is identity. A path re-executes the
+plan and looks its conditions up in several tables; with plain nested tuples
+each lookup re-hashed the whole condition tree.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Iterable
+from dataclasses import dataclass, field
 from typing import Any
 
 from seecer.dec.cnf import GF, mk_and, mk_or, neg
@@ -16,22 +22,99 @@ from seecer.dec.cnf import GF, mk_and, mk_or, neg
 Key = tuple  # (pred, args) of a ground atom
 
 
+class Expr:
+    """A condition: ("atom", key) / ("not", x) / ("or", (x, ...)) / ("and", (x, ...)) /
+    ("const", bool). Build with `atom`, `negation`, `conj`, `disj`, `TRUE`, `FALSE`."""
+
+    __slots__ = ("kind", "arg", "_hash")
+
+    def __init__(self, kind: str, arg: Any, hash_: int) -> None:
+        self.kind = kind
+        self.arg = arg
+        self._hash = hash_
+
+    def __hash__(self) -> int:
+        return self._hash
+
+    def __getitem__(self, i: int) -> Any:
+        return self.kind if i == 0 else self.arg
+
+    def __repr__(self) -> str:
+        return f"{self.kind}{self.arg!r}"
+
+    def __reduce__(self):
+        return (_make, (self.kind, self.arg))
+
+
+_TABLE: dict[tuple, Expr] = {}
+
+
+def _make(kind: str, arg: Any) -> Expr:
+    key = (kind, arg)
+    e = _TABLE.get(key)
+    if e is None:
+        e = Expr(kind, arg, hash(key))
+        _TABLE[key] = e
+    return e
+
+
+TRUE = _make("const", True)
+FALSE = _make("const", False)
+
+
+def atom(key: Key) -> Expr:
+    return _make("atom", key)
+
+
+def negation(x: Expr) -> Expr:
+    if x is TRUE:
+        return FALSE
+    if x is FALSE:
+        return TRUE
+    if x.kind == "not":
+        return x.arg
+    return _make("not", x)
+
+
+def conj(parts: Iterable[Expr]) -> Expr:
+    """The conjunction, simplified on constants."""
+    kept = []
+    for p in parts:
+        if p is FALSE:
+            return FALSE
+        if p is not TRUE:
+            kept.append(p)
+    if not kept:
+        return TRUE
+    return kept[0] if len(kept) == 1 else _make("and", tuple(kept))
+
+
+def disj(parts: Iterable[Expr]) -> Expr:
+    """The disjunction, simplified on constants."""
+    kept = []
+    for p in parts:
+        if p is TRUE:
+            return TRUE
+        if p is not FALSE:
+            kept.append(p)
+    if not kept:
+        return FALSE
+    return kept[0] if len(kept) == 1 else _make("or", tuple(kept))
+
+
 @dataclass(frozen=True)
 class SymBool:
-    """A Boolean whose value is a formula over atoms: ("atom", key) / ("not", x) /
-    ("or", (x, ...)) / ("and", (x, ...)) / ("const", bool)."""
+    """A Boolean whose value is a condition over ground atoms."""
 
-    expr: tuple
+    expr: Expr
     origin: str = ""
 
     @staticmethod
     def atom(key: Key, origin: str = "") -> SymBool:
-        return SymBool(("atom", key), origin)
+        return SymBool(atom(key), origin)
 
     def negate(self) -> SymBool:
-        if self.expr[0] == "not":
-            return SymBool(self.expr[1], self.origin)
-        return SymBool(("not", self.expr), self.origin)
+        return SymBool(negation(self.expr), self.origin)
 
     def build(self, session) -> GF:
         return _build(self.expr, session)
@@ -40,7 +123,7 @@ class SymBool:
         return f"SymBool({self.origin or self.expr!r})"
 
 
-def _build(expr: tuple, session) -> GF:
+def _build(expr: Expr, session) -> GF:
     cache = session.__dict__.setdefault("_sym_built", {})
     g = cache.get(expr)
     if g is None:
@@ -49,38 +132,44 @@ def _build(expr: tuple, session) -> GF:
     return g
 
 
-def _build_new(expr: tuple, session) -> GF:
-    kind = expr[0]
+def _build_new(expr: Expr, session) -> GF:
+    kind = expr.kind
     if kind == "atom":
-        pred, args = expr[1]
+        pred, args = expr.arg
         return session.literal(pred, args)
     if kind == "not":
-        return neg(_build(expr[1], session))
+        return neg(_build(expr.arg, session))
     if kind == "or":
-        return mk_or(_build(x, session) for x in expr[1])
+        return mk_or(_build(x, session) for x in expr.arg)
     if kind == "and":
-        return mk_and(_build(x, session) for x in expr[1])
-    return bool(expr[1])
+        return mk_and(_build(x, session) for x in expr.arg)
+    return bool(expr.arg)
 
 
 @dataclass(frozen=True)
 class SymChoice:
     """A value of a DEC sort not known yet: option v holds when its condition does.
 
-    `options` pairs a DEC value with a SymBool expression; exactly one holds in
-    every model the environment allows (the environment's business), or, for an
-    unconstrained input, each value is possible (conditions ("const", True)).
+    `options` pairs a plan value with a condition. For the values the environment
+    returns, the environment should make exactly one hold in every model; a model
+    in which none holds is not an execution of the plan (the action returned no
+    value). For an unconstrained input each value is possible (conditions `TRUE`).
     """
 
     sort: str
-    options: tuple[tuple[Any, tuple], ...]
+    options: tuple[tuple[Any, Expr], ...]
     origin: str = ""
+    _hash: list = field(default_factory=list, compare=False, repr=False)
+
+    def __hash__(self) -> int:
+        # Options may hold lists of other symbolic values: hash them once.
+        if not self._hash:
+            self._hash.append(hash((self.sort, self.options, self.origin)))
+        return self._hash[0]
 
     def condition(self, value: Any) -> SymBool:
-        exprs = tuple(cond for v, cond in self.options if v == value)
-        if not exprs:
-            return SymBool(("const", False), self.origin)
-        return SymBool(exprs[0] if len(exprs) == 1 else ("or", exprs), self.origin)
+        exprs = [cond for v, cond in self.options if v == value]
+        return SymBool(disj(exprs), self.origin)
 
     def __repr__(self) -> str:
         return f"SymChoice({self.origin or self.sort})"

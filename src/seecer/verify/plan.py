@@ -21,14 +21,16 @@ from seecer.cpl.errors import CplError, StepLimit
 from seecer.cpl.expand import expand_program
 from seecer.cpl.reader import read_file
 from seecer.dec import ir
-from seecer.dec.cnf import GF, mk_or, neg
+from seecer.dec.cnf import GF, mk_or
 from seecer.dec.domain import Domain, Sentence
 from seecer.dec.model import DecModel
 from seecer.dec.session import Session
 from seecer.errors import SeecerError
 from seecer.symex.engine import NOT_HANDLED, SymbolicInterpreter
+from seecer.symex.knowledge import Knowledge
 from seecer.symex.search import Decider, Exploration, Limits, PathEnd, PathRecord, explore
-from seecer.symex.values import SymBool, SymChoice
+from seecer.symex.values import FALSE, TRUE, SymBool, SymChoice, atom
+from seecer.verify import parallel
 from seecer.verify.binding import Binding, Mapper
 from seecer.verify.counterexample import Counterexample, Violation, evaluate, find_instance
 from seecer.verify.properties import select_properties
@@ -47,6 +49,8 @@ class PlanOptions:
     timeout: float | None = None
     backend: str = "pysat"
     solver: str = "cadical153"
+    jobs: int = 1  # worker processes for the path search (1: search in this process)
+    split_at: int | None = None  # branchings searched before splitting (None: by jobs)
 
 
 @dataclass
@@ -222,7 +226,7 @@ class PlanVerifier:
                 raise SeecerError(f"--input {name.lower()}={spec}: the sort has no values")
             return SymChoice(
                 spec,
-                tuple((self.mapper.to_plan(v), ("const", True)) for v in values),
+                tuple((self.mapper.to_plan(v), TRUE) for v in values),
                 f"input {name.lower()}",
             )
         try:
@@ -254,22 +258,75 @@ class PlanVerifier:
                 return True
             return record.end is PathEnd.VIOLATED and not self.options.all
 
-        exploration = explore(self._run_path, limits, stop, self._progress_hook)
+        st = self.session.stats
+        self._worker_stats = [0, 0.0, 0.0]  # solver calls, ground s, solve s in workers
+        if self.options.jobs > 1 and parallel.can_fork():
+            exploration = self._explore_split(limits, stop)
+        else:
+            exploration = explore(self._run_path, limits, stop, self._progress_hook)
         total = _time.perf_counter() - start
         verdict = self._verdict(exploration)
-        st = self.session.stats
+        calls, ground, solve = self._worker_stats
         return PlanResult(
             verdict,
             exploration,
             self.counterexamples,
             self.properties,
             self.reasons,
-            st.solver_calls,
-            st.ground_seconds,
-            st.solve_seconds,
+            st.solver_calls + int(calls),
+            st.ground_seconds + ground,
+            st.solve_seconds + solve,
             total,
             self.inconsistency,
         )
+
+    def _explore_split(self, limits: Limits, stop) -> Exploration:
+        """The search on `jobs` processes: the top of the tree here, the subtrees
+        below `split_at` branchings in forked workers, merged in depth-first order
+        (see `seecer.verify.parallel`): the same answer as one process gives."""
+        jobs = self.options.jobs
+        deadline = parallel.deadline_after(limits.timeout)
+        split_at = self.options.split_at
+        if split_at is None:
+            split_at = 4 + max(1, (jobs - 1).bit_length())
+        top = explore(self._run_path, limits, stop, self._progress_hook, split_at=split_at)
+        if not top.tasks:
+            return top
+        st = self.session.stats
+
+        def run_task(prefix: list[int], deadline: float | None) -> tuple:
+            self.counterexamples, self.reasons, self.inconsistency = [], [], None
+            before = (st.solver_calls, st.ground_seconds, st.solve_seconds)
+            left = None if deadline is None else max(0.0, deadline - _time.perf_counter())
+            task_limits = Limits(limits.max_paths, left, parallel.cancelled)
+            ex = explore(self._run_path, task_limits, stop, root=prefix)
+            for r in ex.records:
+                if r.end is PathEnd.DONE:
+                    r.detail = None  # the concrete trace: not needed by the parent
+            after = (st.solver_calls, st.ground_seconds, st.solve_seconds)
+            return ex, self.reasons, tuple(a - b for a, b in zip(after, before, strict=True))
+
+        def stops(result: tuple) -> bool:
+            records = result[0].records
+            return bool(records) and stop(records[-1])
+
+        results = parallel.run_tasks([p for _, p in top.tasks], run_task, jobs, deadline, stops)
+        used: list[int] = []
+        merged = parallel.merge(top, [r[0] if r else None for r in results], stop, used)
+        for k in used:
+            _ex, reasons, delta = results[k]  # type: ignore[misc]
+            self.reasons.extend(reasons)
+            for i, d in enumerate(delta):
+                self._worker_stats[i] += d
+        self.counterexamples = [r.detail for r in merged.records if r.end is PathEnd.VIOLATED]
+        bad = [r.detail for r in merged.records if r.end is PathEnd.INCONSISTENT]
+        self.inconsistency = bad[0] if bad else None
+        if merged.complete and merged.paths > limits.max_paths:
+            merged.complete = False
+            merged.stop_reason = f"path limit reached ({limits.max_paths} paths)"
+        if self.progress is not None:
+            self.progress(merged.paths, 0, st.solver_calls + int(self._worker_stats[0]))
+        return merged
 
     def _verdict(self, ex: Exploration) -> Verdict:
         if self.counterexamples:
@@ -305,6 +362,7 @@ class PlanVerifier:
         self.decider = decider
         self._decided: dict[tuple, bool] = {}
         self._chosen: dict[SymChoice, tuple] = {}
+        self.knowledge = Knowledge()
         self.actions: dict[int, list[tuple]] = {}
         self.pending: tuple[int, list[tuple]] | None = None
         world = _World(self)
@@ -326,9 +384,8 @@ class PlanVerifier:
     # ------------------------------------------------------------ timepoints
 
     def perform(self, plain: dict, step: int, span) -> Any:
-        where = f"{span}" if span is not None else "perform"
         try:
-            event = self.mapper.event_for(plain, f"{where}: perform")
+            event = self.mapper.event_for(plain, "perform")
         except SeecerError as exc:
             raise SeecerError(exc.message, span) from None
         if self.pending is not None and self.pending[0] == step:
@@ -354,7 +411,7 @@ class PlanVerifier:
             return SymChoice(
                 sort,
                 tuple(
-                    (self.mapper.to_plan(v), ("atom", ("HoldsAt", (("ReturnVal", v), t))))
+                    (self.mapper.to_plan(v), atom(("HoldsAt", (("ReturnVal", v), t))))
                     for v in self.dom.domain(sort)
                 ),
                 f"ReturnVal at {t}",
@@ -437,7 +494,10 @@ class PlanVerifier:
         self.replay.sync()
         s = self.session
         viols = {p.name: self._violation(p) for p in props}
-        any_viol = mk_or(viols.values())
+        key = ("any of", kind, s.horizon)
+        any_viol = self._viol_cache.get(key)
+        if any_viol is None:
+            any_viol = self._viol_cache[key] = mk_or(viols.values())
         if any_viol is False:
             return
         lit = s.lit(any_viol)
@@ -494,7 +554,11 @@ class PlanVerifier:
             return memo
         self._commit()
         cond = {True: value, False: value.negate()}
-        options = self._feasible_options(value.origin, [True, False], cond)
+        known = self.knowledge.value(value.expr)
+        if known is not None:
+            options = [known]  # the path's assumptions already decide it
+        else:
+            options = self._feasible_options(value.origin, [True, False], cond)
         i = self.decider.choose(
             value.origin or "branch", options, _always, span, lambda o: "true" if o else "false"
         )
@@ -510,7 +574,11 @@ class PlanVerifier:
             return memo[0]
         self._commit()
         conds = {v: SymBool(e, value.origin) for v, e in value.options}
-        options = self._feasible_options(value.origin, [v for v, _ in value.options], conds)
+        forced = self._forced(conds)
+        if forced is not None:
+            options = [forced]
+        else:
+            options = self._feasible_options(value.origin, [v for v, _ in value.options], conds)
         label = value.origin or f"value of sort {value.sort}"
         i = self.decider.choose(label, options, _always, span, _show_plan_value)
         chosen = options[i]
@@ -521,15 +589,19 @@ class PlanVerifier:
     def _feasible_options(self, label: str, options: list, conds: dict) -> list:
         """The options whose condition the path allows, computed once per decision node.
 
-        Found by model enumeration: solve, read which option the model takes, exclude
-        it, solve again; so k feasible options cost k+1 solver calls, and an option
-        never explored is never an infeasible run.
+        Found by model enumeration: find a model in which some option not found yet
+        holds, note every option it makes true, repeat; so k feasible options cost
+        at most k+1 solver calls, and an option never explored is never an
+        infeasible run. Asking each time for a model of the open options (rather
+        than excluding the found ones) matters when the environment allows a model
+        with none of a choice's values: such a model is not an execution of the
+        plan (the action returned nothing) and must not end the enumeration.
         """
         key = (tuple(d.chosen for d in self.decider.taken), label)
         cached = self._options_cache.get(key)
         if cached is not None:
             return cached
-        fixed = [o for o in options if conds[o].expr == ("const", True)]
+        fixed = [o for o in options if conds[o].expr is TRUE]
         if fixed:
             result = fixed if len(fixed) == len(options) else None
             if result is not None:
@@ -537,41 +609,43 @@ class PlanVerifier:
                 return result
         self.replay.sync()
         s = self.session
+        known = self.knowledge
         built = {o: conds[o].build(s) for o in options}
         found: list = []
-        excluded: list[int] = []
-        candidates = [o for o in options if built[o] is not False]
-        while True:
-            open_ = [o for o in candidates if o not in found]
-            if not open_:
-                break
-            result = s.solve(excluded)
+        open_ = [
+            o for o in options if built[o] is not False and known.value(conds[o].expr) is not False
+        ]
+        while open_:
+            some_open = mk_or(built[o] for o in open_)
+            result = s.solve([] if some_open is True else [s.lit(some_open)])
             if result is None:
                 raise _Stop(PathEnd.UNKNOWN)
             if not result:
                 break
             true = s.backend.model_view()
             hit = [o for o in open_ if evaluate(built[o], true)]
-            if not hit:
-                break
             found.extend(hit)
-            for o in hit:
-                if built[o] is True:
-                    excluded = None  # type: ignore[assignment]
-                    break
-                excluded.append(s.lit(neg(built[o])))
-            if excluded is None:
-                break
+            open_ = [o for o in open_ if o not in hit]
         result = [o for o in options if o in found]
         if not result:
             self._ensure_consistent()  # no option at all: is the path itself possible?
         self._options_cache[key] = result
         return result
 
+    def _forced(self, conds: dict) -> Any:
+        """The one option of a choice the path's known literals leave, if they make it
+        true (options known false are out; a known-true one holds in every model)."""
+        known = self.knowledge
+        left = [(o, known.value(c.expr)) for o, c in conds.items()]
+        left = [(o, v) for o, v in left if v is not False]
+        if len(left) == 1 and left[0][1] is True:
+            return left[0][0]
+        return None
+
     def _feasible(self, cond: SymBool) -> bool | None:
-        if cond.expr == ("const", True):
+        if cond.expr is TRUE:
             return True
-        if cond.expr == ("const", False):
+        if cond.expr is FALSE:
             return False
         self.replay.sync()
         s = self.session
@@ -583,8 +657,11 @@ class PlanVerifier:
         return s.solve([s.lit(g)])
 
     def _assume(self, cond: SymBool) -> None:
-        if cond.expr == ("const", True):
+        if cond.expr is TRUE:
             return
+        if self.knowledge.value(cond.expr) is True:
+            return  # implied by conditions already assumed on this path
+        self.knowledge.learn(cond.expr)
         s = self.session
         self.replay.op(("assume", cond.expr), lambda: s.add(cond.build(s)))
 

@@ -1,0 +1,164 @@
+"""A plan's path search on several cores: the search tree split into subtrees.
+
+The verifier explores the top of the tree itself, up to `split_at` branchings
+per path; each subtree below becomes a task (`explore(split_at=...)`). Worker
+processes forked from the verifier explore the tasks depth-first. Forking
+shares everything built so far (the grounded session, the solver's clauses,
+the caches) instead of grounding again in every worker.
+
+The parts are merged in depth-first order, the order the sequential search
+would have met them: the first counterexample, the inconsistency, and the point
+where a search that stops early stops are those of the sequential search, so
+`--jobs` changes the time taken, never the answer.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+import sys
+import threading
+import time as _time
+from collections.abc import Callable
+from concurrent.futures import Future, ProcessPoolExecutor
+from typing import Any
+
+from seecer.symex.search import Exploration, PathRecord
+
+# What a worker process runs a task with: set in the parent just before forking.
+_TASK_RUNNER: Callable[[list[int], float | None], Any] | None = None
+_CANCEL: Any = None  # an Event the parent sets once later tasks cannot matter
+
+
+def cancelled() -> bool:
+    """In a worker: has the parent stopped needing the running task?"""
+    return _CANCEL is not None and _CANCEL.is_set()
+
+
+def can_fork() -> bool:
+    return "fork" in multiprocessing.get_all_start_methods()
+
+
+def default_jobs() -> int:
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # not on Linux
+        return max(1, os.cpu_count() or 1)
+
+
+def _run_task(prefix: list[int], deadline: float | None) -> Any:
+    """In a worker: explore one subtree (in a thread with a big stack, as the CLI
+    does, since plans recurse deeply through the interpreter)."""
+    assert _TASK_RUNNER is not None
+    out: list[Any] = []
+    errors: list[BaseException] = []
+
+    def target() -> None:
+        try:
+            out.append(_TASK_RUNNER(prefix, deadline))
+        except BaseException as exc:  # noqa: BLE001 - handed back to the parent
+            errors.append(exc)
+
+    old = threading.stack_size()
+    threading.stack_size(512 * 1024 * 1024)
+    try:
+        worker = threading.Thread(target=target, name="seecer-task")
+        worker.start()
+        worker.join()
+    finally:
+        threading.stack_size(old)
+    if errors:
+        raise errors[0]
+    return out[0]
+
+
+def run_tasks(
+    tasks: list[list[int]],
+    runner: Callable[[list[int], float | None], Any],
+    jobs: int,
+    deadline: float | None,
+    stops: Callable[[Any], bool],
+) -> list[Any | None]:
+    """Run `runner(prefix, deadline)` for every task on `jobs` forked workers.
+
+    Results come back in task order; once a task's result `stops` the search,
+    later tasks are cancelled (None in their place) and earlier ones still run.
+    """
+    global _TASK_RUNNER, _CANCEL
+    ctx = multiprocessing.get_context("fork")
+    _TASK_RUNNER = runner
+    _CANCEL = ctx.Event()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    results: list[Any | None] = [None] * len(tasks)
+    try:
+        with ProcessPoolExecutor(max_workers=jobs, mp_context=ctx) as pool:
+            futures: list[Future] = [pool.submit(_run_task, t, deadline) for t in tasks]
+            first_stop = len(tasks)
+            for i, fut in enumerate(futures):
+                if i > first_stop:
+                    fut.cancel()
+                    continue
+                results[i] = fut.result()
+                if stops(results[i]):
+                    first_stop = i
+                    _CANCEL.set()  # running later tasks give up at their next path
+                    for later in futures[i + 1 :]:
+                        later.cancel()
+    finally:
+        _TASK_RUNNER = None
+        _CANCEL = None
+    return results
+
+
+def merge(
+    top: Exploration,
+    parts: list[Exploration | None],
+    stops: Callable[[PathRecord], bool],
+    used: list[int] | None = None,
+) -> Exploration:
+    """The sequential search's exploration: the top's records and the tasks'
+    explorations interleaved in depth-first order, cut where it would stop.
+    The indices of the tasks that take part are appended to `used`."""
+    used = used if used is not None else []
+    out = Exploration(runs=top.runs)
+    items: list[tuple[int, int, Any]] = [(pos, 1, k) for k, (pos, _) in enumerate(top.tasks)]
+    items += [(i, 0, r) for i, r in enumerate(top.records)]
+    # A task at position p comes before the top's record p (records after it).
+    items.sort(key=lambda x: (x[0], -x[1]))
+    for n, (_pos, is_task, item) in enumerate(items):
+        last_item = n == len(items) - 1
+        if is_task:
+            part = parts[item]
+            if part is None:
+                out.complete = False
+                out.stop_reason = "a task was not run"
+                return out
+            used.append(item)
+            out.runs += part.runs
+            out.records.extend(part.records)
+            if part.records and stops(part.records[-1]):
+                return _stopped(out, last_item and part.complete)
+            if not part.complete:
+                out.complete = False
+                out.stop_reason = part.stop_reason
+                return out
+        else:
+            out.records.append(item)
+            if stops(item):
+                return _stopped(out, last_item and top.complete)
+    if not top.complete:
+        out.complete = False
+        out.stop_reason = top.stop_reason
+    return out
+
+
+def _stopped(out: Exploration, nothing_left: bool) -> Exploration:
+    out.complete = nothing_left
+    if not nothing_left:
+        out.stop_reason = "stopped at the first counterexample"
+    return out
+
+
+def deadline_after(timeout: float | None) -> float | None:
+    return None if timeout is None else _time.perf_counter() + timeout
