@@ -119,6 +119,7 @@ def _verify(args: argparse.Namespace) -> int:
         backend=args.backend,
         solver=args.solver,
         jobs=_jobs(args.jobs, args.backend),
+        merge=not args.no_merge,
     )
     binding_path = args.binding
     if binding_path is None:
@@ -284,6 +285,11 @@ def build_parser() -> argparse.ArgumentParser:
         default=1,
         metavar="N",
         help="search with N worker processes (0: one per core); same answer, less time",
+    )
+    ver.add_argument(
+        "--no-merge",
+        action="store_true",
+        help="split the path at every symbolic branch and perform (slower; for comparison)",
     )
     ver.set_defaults(func=_verify)
     return parser

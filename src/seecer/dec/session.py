@@ -105,6 +105,32 @@ def _time_as_data(dom: Domain) -> bool:
     )
 
 
+def _fixed_time(f: ir.Formula, dom: Domain) -> int | None:
+    """For a sentence whose every time argument is a constant (no time variable, no
+    `End`): the latest of them, else None. Such a sentence is complete from that
+    layer on, e.g. the facts of an initial state."""
+    for g in ir.subformulas(f):
+        if isinstance(g, ir.FQuant) and any(srt == "time" for _, srt in g.variables):
+            return None
+        if isinstance(g, ir.FAtom) and g.pred == "Happens":
+            return None  # narrative facts take part in the completion of Happens
+    times: list[ir.Term] = []
+    for g in ir.subformulas(f):
+        if isinstance(g, ir.FAtom):
+            sorts = dom.symbols[g.pred].arg_sorts
+            times.extend(a for a, srt in zip(g.args, sorts, strict=False) if srt == "time")
+    for t in ir.terms_of(f):
+        if isinstance(t, ir.TEnd) or (isinstance(t, ir.TVar) and t.sort == "time"):
+            return None
+        if isinstance(t, (ir.TCtor, ir.TFunc)):
+            sorts = dom.symbols[t.name].arg_sorts
+            times.extend(a for a, srt in zip(t.args, sorts, strict=False) if srt == "time")
+    values = [t.value for t in times if isinstance(t, ir.TConst) and isinstance(t.value, int)]
+    if not times or len(values) != len(times):
+        return None
+    return max(values)
+
+
 def _mentions_time(f: ir.Formula, dom: Domain) -> bool:
     """Does a formula have any time-sorted argument or quantified time variable?"""
     for g in ir.subformulas(f):
@@ -162,6 +188,7 @@ class Session:
         self.built = tmin - 1
         self._layer_lits: dict[int, int] = {}
         self._horizon_lits: dict[int, int] = {}
+        self._horizon_specific: set[int] = set()  # horizons with clauses of their own
         self._horizon_done: set[int] = set()
         self._scopes: list[int] = []
         self._sent = 0
@@ -196,6 +223,8 @@ class Session:
         - "layered": one top-level time variable v and every time argument `v + c`;
           instances of layer L have v in [L - max c, L - min c] and are added once,
           at the first layer where no part of them lies past the horizon.
+        - "fixed": every time argument a constant; ground once at the layer of the
+          latest (at earlier horizons, like "horizon").
         - "horizon": anything else (nested time quantifiers, `End`, `time+offset`);
           ground again at every horizon, under that horizon's literal.
         """
@@ -204,6 +233,9 @@ class Session:
             return (s, origin, "static", None)
         if _horizon_dependent(s.formula):
             return (s, origin, "horizon", None)
+        fixed = _fixed_time(s.formula, self.dom)
+        if fixed is not None and fixed >= self.tmin:
+            return (s, origin, "fixed", fixed)
         window = _time_window(s.formula, self.dom)
         if window is None:
             return (s, origin, "horizon", None)
@@ -237,7 +269,7 @@ class Session:
             enc.releases_at_start()
         for s, origin, mode, window in self._plans:
             cnf.origin = origin
-            if mode == "static" and layer == self.tmin:
+            if (mode == "static" and layer == self.tmin) or (mode == "fixed" and layer == window):
                 self.g.ground_sentence(s.formula, cnf.add)
             elif mode == "layered":
                 self._ground_layered(s.formula, layer, window, origin)
@@ -275,6 +307,7 @@ class Session:
             v = binding[0]
             if truncated:
                 dirty.add(v)
+                self._horizon_specific.add(layer)
                 cnf.guard = horizon_guard
                 cnf.group = ("horizon", layer)
                 cnf.add(inst)
@@ -305,11 +338,15 @@ class Session:
         cnf = self.cnf
         cnf.guard = [-self._horizon_lit(h)]
         cnf.group = ("horizon", h)
-        for s, origin, mode, _window in self._plans:
-            if mode != "horizon":
+        before = len(cnf.clauses)
+        for s, origin, mode, window in self._plans:
+            # a sentence with constant times is complete from its latest one on
+            if mode != "horizon" and not (mode == "fixed" and h < window):
                 continue
             cnf.origin = origin
             self.g.ground_sentence(s.formula, cnf.add)
+        if len(cnf.clauses) > before:
+            self._horizon_specific.add(h)
         cnf.guard = []
         cnf.group = None
         cnf.origin = BUILTIN_ORIGIN
@@ -370,6 +407,12 @@ class Session:
         self._horizon_clauses(h)
         self.horizon = h
         self.g.set_horizon(h)
+
+    def grows_from(self, h: int) -> bool:
+        """Is every clause active at horizon h also active at h+1 (the same scopes
+        open)? Then a model at h+1 is one at h too, and what was refuted at h stays
+        refuted. Not so when some instance exists in truncated form at h only."""
+        return not self.rebuild and h not in self._horizon_specific
 
     # ------------------------------------------------------------ scopes and facts
 
@@ -468,6 +511,19 @@ class Session:
 
         self.add(mk_and(out), _replayable=True)
         self._record(lambda: self.happens_exactly(t, chosen))
+
+    def happens_when(self, t: int, events: Sequence[tuple[ir.Value, GF]]) -> None:
+        """In the current scope: at t each listed event happens exactly when its
+        condition (a formula over this session's variables) holds; no other does."""
+        from seecer.dec.cnf import mk_and
+
+        conds = dict(events)
+        out: list[GF] = []
+        for e in self.dom.domain("event"):
+            lit = self.literal("Happens", (e, t))
+            g = conds.get(e, False)
+            out.append(mk_and([mk_or([neg(lit), g]), mk_or([lit, neg(g)])]))
+        self.add(mk_and(out))
 
     # ------------------------------------------------------------ solving
 

@@ -17,13 +17,16 @@ from collections.abc import Sequence
 from typing import Any, Protocol
 
 from seecer.cpl import core as c
+from seecer.cpl.errors import StepLimit
 from seecer.cpl.interp import Env, Interpreter, Performed
 from seecer.cpl.values import DesignatorValue, Pose, Vec3
 from seecer.dec.syntax import Span
+from seecer.symex import merge
 from seecer.symex.values import (
     FALSE,
     TRUE,
     Expr,
+    Failed,
     SymBool,
     SymChoice,
     conj,
@@ -42,33 +45,19 @@ class Oracle(Protocol):
 class SymWorld(Protocol):
     def perform(self, designator: dict[str, Any], step: int, span: Span | None) -> Any: ...
 
+    def perform_options(
+        self, options: list[tuple[dict[str, Any], Expr]], step: int, span: Span | None
+    ) -> Any:
+        """Perform the designator whose condition holds (NOT_HANDLED: split instead).
+        An option may be a `Failed`: the designator cannot be built there."""
+        ...
+
     def call_function(self, name: str, args: list[Any], span: Span | None) -> Any: ...
 
 
 NOT_HANDLED = object()
 _MISS = object()
 LIFT_LIMIT = 512
-
-
-class Failed:
-    """The outcome of a native on some values of a symbolic argument: an error.
-
-    It stays inside the symbolic result; if a path can really take it (the oracle
-    finds its condition feasible where the value is used), the error is raised."""
-
-    __slots__ = ("error",)
-
-    def __init__(self, error: Exception) -> None:
-        self.error = error
-
-    def __hash__(self) -> int:
-        return hash(("Failed", str(self.error)))
-
-    def __eq__(self, other: object) -> bool:
-        return isinstance(other, Failed) and str(other.error) == str(self.error)
-
-    def __repr__(self) -> str:
-        return f"Failed({self.error})"
 
 
 # Natives that only move values around: symbolic arguments pass through.
@@ -112,6 +101,17 @@ def _choice(options: list[tuple[Any, Expr]], origin: str) -> Any:
     return SymChoice("value", tuple((v, disj(c)) for v, c in merged.items()), origin)
 
 
+def _value_of(options: list[tuple[Any, Expr]], origin: str) -> Any:
+    """A merged value: a Boolean when every option is T/NIL, else a choice; a plain
+    value when every option gives the same one (the options cover every model)."""
+    values = {v for v, c in options if c is not FALSE}
+    if len(values) == 1:
+        return next(iter(values))
+    if all(v is None or v is True or v is False for v in values):
+        return SymBool(disj(c for v, c in options if v is not None and v is not False), origin)
+    return _choice(options, origin)
+
+
 class SymbolicInterpreter(Interpreter):
     """One run of a plan along the path the oracle's choices determine."""
 
@@ -129,11 +129,15 @@ class SymbolicInterpreter(Interpreter):
         # Symbolic natives are pure functions of their arguments: their results are
         # shared by every run of a search (runs replay the same computations).
         self.cache: dict = cache if cache is not None else {}
+        self.speculating = 0  # inside a branch evaluated for merging: no decisions
+        self.merge_branches = True
 
     # ------------------------------------------------------------ concretization
 
     def concrete(self, value: Any, span: Span | None) -> Any:
         """A concrete value: symbolic parts are decided by the oracle (deeply)."""
+        if self.speculating and is_symbolic(value):
+            raise merge.Unmergeable()
         if isinstance(value, SymBool):
             return True if self.oracle.truth(value, span) else None
         if isinstance(value, SymChoice):
@@ -161,6 +165,8 @@ class SymbolicInterpreter(Interpreter):
         return value
 
     def _truthy(self, value: Any, span: Span | None) -> bool:
+        if self.speculating and is_symbolic(value):
+            raise merge.Unmergeable()
         if isinstance(value, SymBool):
             return self.oracle.truth(value, span)
         if isinstance(value, SymChoice):
@@ -184,8 +190,31 @@ class SymbolicInterpreter(Interpreter):
     # ------------------------------------------------------------ overridden forms
 
     def _if(self, e: c.If, env: Env) -> Any:
-        branch = e.then if self._truthy(self.eval(e.test, env), e.test.span) else e.else_
+        test = self.eval(e.test, env)
+        if is_symbolic(test) and self.merge_branches:
+            value = self._merged_if(test, e, env)
+            if value is not _MISS:
+                return value
+        branch = e.then if self._truthy(test, e.test.span) else e.else_
         return self.eval(branch, env)
+
+    def _merged_if(self, test: Any, e: c.If, env: Env) -> Any:
+        """Both sides of a branch on a symbolic test as one value, when both only
+        compute a value and need no decision (see `seecer.symex.merge`)."""
+        memo = self.cache.setdefault("pure", {})
+        if not (merge.pure(e.then, self.program, memo) and merge.pure(e.else_, self.program, memo)):
+            return _MISS
+        self.speculating += 1
+        try:
+            then_value = self.eval(e.then, env)
+            else_value = self.eval(e.else_, env)
+            return _value_of(merge.merged(test, then_value, else_value), "(if ...)")
+        except StepLimit:
+            raise
+        except Exception:  # noqa: BLE001 - a side needs a decision or fails: split instead
+            return _MISS
+        finally:
+            self.speculating -= 1
 
     def _loop(self, e: c.Loop, env: Env) -> Any:
         while self._truthy(self.eval(e.test, env), e.test.span):
@@ -389,7 +418,19 @@ class SymbolicInterpreter(Interpreter):
         return _choice(options, "(remove ...)")
 
     def _perform(self, e: c.Perform, env: Env) -> Any:
-        desig = self.concrete(self.eval(e.designator, env), e.span)
+        desig = self.eval(e.designator, env)
+        if self.merge_branches and _holds_symbolic(desig):
+            options = _designator_options(desig)
+            if options is not None:
+                plains = [(d if isinstance(d, Failed) else d.to_plain(), c) for d, c in options]
+                step = self.clock
+                result = self.sym_world.perform_options(plains, step, e.span)
+                if result is not NOT_HANDLED:
+                    shown = next(p for p, _ in plains if not isinstance(p, Failed))
+                    self.trace.performs.append(Performed(shown, step))
+                    self.clock += 1
+                    return result
+        desig = self.concrete(desig, e.span)
         if not isinstance(desig, DesignatorValue):
             from seecer.cpl.errors import CplError
             from seecer.cpl.values import lisp_text
@@ -400,3 +441,88 @@ class SymbolicInterpreter(Interpreter):
         self.trace.performs.append(Performed(plain, step))
         self.clock += 1
         return self.sym_world.perform(plain, step, e.span)
+
+
+PERFORM_LIMIT = 64  # concrete designators one symbolic perform may stand for
+
+
+def _holds_symbolic(value: Any) -> bool:
+    if is_symbolic(value) or isinstance(value, Failed):
+        return True
+    if isinstance(value, tuple):
+        return any(_holds_symbolic(v) for v in value)
+    if isinstance(value, DesignatorValue):
+        return any(_holds_symbolic(v) for _, v in value.props)
+    if isinstance(value, Vec3):
+        return any(_holds_symbolic(x) for x in (value.x, value.y, value.z))
+    if isinstance(value, Pose):
+        return _holds_symbolic(value.origin)
+    return False
+
+
+def _leaves(value: Any, out: list) -> None:
+    """The symbolic values inside a value, each once, in order."""
+    if is_symbolic(value) or isinstance(value, Failed):
+        if value not in out:
+            out.append(value)
+    elif isinstance(value, tuple):
+        for v in value:
+            _leaves(v, out)
+    elif isinstance(value, DesignatorValue):
+        for _, v in value.props:
+            _leaves(v, out)
+    elif isinstance(value, Vec3):
+        for x in (value.x, value.y, value.z):
+            _leaves(x, out)
+    elif isinstance(value, Pose):
+        _leaves(value.origin, out)
+
+
+def _substitute(value: Any, chosen: dict) -> Any:
+    if is_symbolic(value):
+        return chosen[value]
+    if isinstance(value, tuple):
+        return tuple(_substitute(v, chosen) for v in value)
+    if isinstance(value, DesignatorValue):
+        return DesignatorValue(
+            value.kind, tuple((k, _substitute(v, chosen)) for k, v in value.props)
+        )
+    if isinstance(value, Vec3):
+        return Vec3(*(_substitute(x, chosen) for x in (value.x, value.y, value.z)))
+    if isinstance(value, Pose):
+        return Pose(_substitute(value.origin, chosen), value.orientation, value.frame, value.stamp)
+    return value
+
+
+def _designator_options(desig: Any) -> list[tuple[Any, Expr]] | None:
+    """The concrete designators a symbolic one stands for, each with its condition
+    (a `Failed` in place of a designator where a value in it is a failure); None
+    when there are too many, or one is not concrete."""
+    import itertools
+
+    leaves: list = []
+    _leaves(desig, leaves)
+    choices = []
+    size = 1
+    for leaf in leaves:
+        if isinstance(leaf, Failed):
+            return None
+        opts = merge.options_of(leaf)
+        size *= len(opts)
+        if size > PERFORM_LIMIT:
+            return None
+        choices.append(opts)
+    out: list[tuple[Any, Expr]] = []
+    for combo in itertools.product(*choices):
+        cond = conj(c for _, c in combo)
+        if cond is FALSE:
+            continue
+        failed = next((v for v, _ in combo if isinstance(v, Failed)), None)
+        if failed is not None:
+            out.append((failed, cond))
+            continue
+        concrete = _substitute(desig, {leaf: v for leaf, (v, _) in zip(leaves, combo, strict=True)})
+        if not isinstance(concrete, DesignatorValue) or _holds_symbolic(concrete):
+            return None
+        out.append((concrete, cond))
+    return out or None

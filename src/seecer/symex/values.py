@@ -175,5 +175,26 @@ class SymChoice:
         return f"SymChoice({self.origin or self.sort})"
 
 
+class Failed:
+    """The outcome of a native on some values of a symbolic argument: an error.
+
+    It stays inside the symbolic result; if a path can really take it (the oracle
+    finds its condition feasible where the value is used), the error is raised."""
+
+    __slots__ = ("error",)
+
+    def __init__(self, error: Exception) -> None:
+        self.error = error
+
+    def __hash__(self) -> int:
+        return hash(("Failed", str(self.error)))
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, Failed) and str(other.error) == str(self.error)
+
+    def __repr__(self) -> str:
+        return f"Failed({self.error})"
+
+
 def is_symbolic(value: Any) -> bool:
     return isinstance(value, (SymBool, SymChoice))

@@ -21,15 +21,23 @@ from seecer.cpl.errors import CplError, StepLimit
 from seecer.cpl.expand import expand_program
 from seecer.cpl.reader import read_file
 from seecer.dec import ir
-from seecer.dec.cnf import GF, mk_or
+from seecer.dec.cnf import GF, Node, mk_or
 from seecer.dec.domain import Domain, Sentence
 from seecer.dec.model import DecModel
 from seecer.dec.session import Session
 from seecer.errors import SeecerError
 from seecer.symex.engine import NOT_HANDLED, SymbolicInterpreter
 from seecer.symex.knowledge import Knowledge
-from seecer.symex.search import Decider, Exploration, Limits, PathEnd, PathRecord, explore
-from seecer.symex.values import FALSE, TRUE, SymBool, SymChoice, atom
+from seecer.symex.search import (
+    Decider,
+    Exploration,
+    Infeasible,
+    Limits,
+    PathEnd,
+    PathRecord,
+    explore,
+)
+from seecer.symex.values import FALSE, TRUE, Failed, SymBool, SymChoice, atom, conj, disj
 from seecer.verify import parallel
 from seecer.verify.binding import Binding, Mapper
 from seecer.verify.counterexample import Counterexample, Violation, evaluate, find_instance
@@ -51,6 +59,7 @@ class PlanOptions:
     solver: str = "cadical153"
     jobs: int = 1  # worker processes for the path search (1: search in this process)
     split_at: int | None = None  # branchings searched before splitting (None: by jobs)
+    merge: bool = True  # merge pure branches and symbolic performs instead of splitting
 
 
 @dataclass
@@ -177,8 +186,10 @@ class PlanVerifier:
         self.session = Session(dom, backend=options.backend, solver=options.solver)
         self.replay = _Replay(self.session)
         self.returnval = dom.symbols.get("ReturnVal")
+        self._safe_through = self.session.tmin
         self._viol_cache: dict[tuple, GF] = {}
         self._options_cache: dict[tuple, list] = {}
+        self._perform_checks: dict[tuple, bool] = {}
         self._native_cache: dict = {}
         self.counterexamples: list[PlanCounterexample] = []
         self.reasons: list[str] = []
@@ -363,12 +374,14 @@ class PlanVerifier:
         self._decided: dict[tuple, bool] = {}
         self._chosen: dict[SymChoice, tuple] = {}
         self.knowledge = Knowledge()
-        self.actions: dict[int, list[tuple]] = {}
-        self.pending: tuple[int, list[tuple]] | None = None
+        self._safe_through = self.session.tmin  # safety refuted up to this horizon
+        self.actions: dict[int, list[tuple]] = {}  # (event, condition) per timepoint
+        self.pending: tuple[int, list[tuple], list] | None = None
         world = _World(self)
         interp = SymbolicInterpreter(
             self.program, world, _Oracle(self), self.options.max_steps, self._native_cache
         )
+        interp.merge_branches = self.options.merge
         try:
             trace = interp.run(self.options.entry, self._inputs())
             self._commit()
@@ -388,16 +401,58 @@ class PlanVerifier:
             event = self.mapper.event_for(plain, "perform")
         except SeecerError as exc:
             raise SeecerError(exc.message, span) from None
-        if self.pending is not None and self.pending[0] == step:
-            self.pending[1].append(event)
-        else:
-            if self.pending is not None and step <= self.pending[0]:
-                raise CplError("a perform inside PAR after a decision on a sibling", span)
-            self._commit()
-            if step >= self.options.max_depth:
-                raise _Stop(PathEnd.CUT, None) from None
-            self.pending = (step, [event])
+        self._pend(step, [(event, TRUE)], TRUE, span)
         return self._return_value(step)
+
+    def perform_options(self, options: list[tuple[dict, Any]], step: int, span) -> Any:
+        """A perform whose designator is symbolic: the event of the option whose
+        condition holds happens, so one path stands for every option, exactly as
+        the paths a split on the designator's values would follow (see `_commit`).
+
+        That needs, on this path: no option is a failure, and no two options hold
+        together (or two events would happen at once where a split has one);
+        otherwise the path splits (NOT_HANDLED)."""
+        if self.session.rebuild:
+            return NOT_HANDLED  # conditions are over one grounding's variables
+        failing = disj(cond for plain, cond in options if isinstance(plain, Failed))
+        by_event: dict[Any, list] = {}
+        for plain, cond in options:
+            if isinstance(plain, Failed):
+                continue
+            try:
+                event = self.mapper.event_for(plain, "perform")
+            except SeecerError:
+                return NOT_HANDLED  # split: report the error only where it can happen
+            by_event.setdefault(event, []).append(cond)
+        entries = [(event, disj(conds)) for event, conds in by_event.items()]
+        conds = [c for _, c in entries]
+        both = [conj((a, b)) for i, a in enumerate(conds) for b in conds[i + 1 :]]
+        refute = disj([failing, *both])
+        if refute is not FALSE and self.knowledge.value(refute) is not False:
+            if self.pending is not None and self.pending[0] == step:
+                return NOT_HANDLED  # a PAR sibling: no solver call inside the timepoint
+            self._commit()
+            key = (tuple(d.chosen for d in self.decider.taken), "perform", step)
+            ok = self._perform_checks.get(key)
+            if ok is None:
+                ok = self._perform_checks[key] = self._feasible(SymBool(refute)) is False
+            if not ok:
+                return NOT_HANDLED
+        self._pend(step, entries, disj(conds), span)
+        return self._return_value(step)
+
+    def _pend(self, step: int, entries: list[tuple], defined: Any, span) -> None:
+        """Add events to the timepoint being built (performs of one PAR share it)."""
+        if self.pending is not None and self.pending[0] == step:
+            self.pending[1].extend(entries)
+            self.pending[2].append(defined)
+            return
+        if self.pending is not None and step <= self.pending[0]:
+            raise CplError("a perform inside PAR after a decision on a sibling", span)
+        self._commit()
+        if step >= self.options.max_depth:
+            raise _Stop(PathEnd.CUT, None) from None
+        self.pending = (step, list(entries), [defined])
 
     def _return_value(self, step: int) -> Any:
         rv = self.returnval
@@ -419,25 +474,73 @@ class PlanVerifier:
         raise SeecerError("ReturnVal may take at most one argument")
 
     def _commit(self) -> None:
-        """Close the pending timepoint: its events happen, nothing else; check safety."""
+        """Close the pending timepoint: its events happen, nothing else; check safety.
+
+        Events of symbolic performs happen exactly when their conditions hold, and
+        some option of each such perform holds (the paths a split would follow).
+        Each option that has a model before the events must still have one after,
+        or the environment contradicts that option's action: reported as an
+        inconsistency, as on the path a split would have made for it.
+        """
         if self.pending is None:
             return
-        step, events = self.pending
+        step, entries, defined = self.pending
         self.pending = None
-        self.actions[step] = list(events)
-        chosen = tuple(sorted(events, key=repr))
+        defined = [d for d in defined if d is not TRUE]
+        conditional = bool(defined) or any(c is not TRUE for _, c in entries)
+        if conditional:
+            entries = self._feasible_entries(step, _by_event(entries))
+            if not entries:
+                raise Infeasible()  # no option of the perform has a model: not a path
+        self.actions[step] = entries
+        chosen = tuple(sorted(entries, key=lambda x: repr(x[0])))
         s = self.session
 
         def apply() -> None:
             s.set_horizon(step + 1)
-            s.happens_exactly(step, chosen)
+            if all(c is TRUE for _, c in chosen):
+                s.happens_exactly(step, [e for e, _ in chosen])
+            else:
+                s.happens_when(step, [(e, SymBool(c).build(s)) for e, c in chosen])
+            for d in defined:
+                s.add(SymBool(d).build(s))
 
-        if not self.replay.op(("time", step, chosen), apply, horizon_after=step + 1):
+        for d in defined:
+            self.knowledge.learn(d)
+        if not self.replay.op(("time", step, chosen, tuple(defined)), apply, step + 1):
+            self._safe_through = step + 1
             return  # checked when this prefix was first explored
+        if conditional and len(entries) > 1:
+            self._options_survive(step, entries)
         # No separate consistency call here: a violation found below is a model, and
         # a path that never meets a model again is checked at its end (or at its next
         # decision), so an inconsistent path is always reported, never counted as safe.
         self._check(self.safety, "safety", self.decider.taken)
+        self._safe_through = step + 1
+
+    def _feasible_entries(self, step: int, entries: list[tuple]) -> list[tuple]:
+        """The events of a symbolic perform whose condition has a model before it."""
+        index = list(range(len(entries)))
+        conds = {i: SymBool(entries[i][1]) for i in index}
+        feasible = self._feasible_options(f"perform at {step}", index, conds)
+        return [entries[i] for i in feasible]
+
+    def _options_survive(self, step: int, entries: list[tuple]) -> None:
+        """Every option of a symbolic perform still has a model once its event
+        happened (at most one solver call per option)."""
+        s = self.session
+        built = [SymBool(c).build(s) for _, c in entries]
+        open_ = list(range(len(entries)))
+        while open_:
+            some = mk_or(built[i] for i in open_)
+            result = s.solve([] if some is True else [s.lit(some)])
+            if result is None:
+                raise _Stop(PathEnd.UNKNOWN)
+            if not result:
+                self.actions[step] = [(entries[open_[0]][0], TRUE)]
+                self._inconsistent(step)
+            true = s.backend.model_view()
+            open_ = [i for i in open_ if not evaluate(built[i], true)]
 
     def _ensure_consistent(self) -> None:
         """The path so far has a model, or it is reported as an inconsistency."""
@@ -452,9 +555,7 @@ class PlanVerifier:
         clash, first = self._clash()
         self.inconsistency = {
             "time": first if first is not None else step,
-            "actions": {
-                str(t): [ir.format_value(e) for e in evs] for t, evs in sorted(self.actions.items())
-            },
+            "actions": {str(t): a for t, a in self._actions_text().items()},
             "path": [p.to_json() for p in self._path(self.decider.taken)],
             "core": clash,
         }
@@ -467,9 +568,9 @@ class PlanVerifier:
         from seecer.verify.sequence import InconsistentSequence, verify_sequence
 
         steps = [self.actions.get(t, []) for t in range(max(self.actions, default=-1) + 1)]
-        if not self.domain_path or any(len(evs) != 1 for evs in steps):
+        if not self.domain_path or any(len(evs) != 1 or evs[0][1] is not TRUE for evs in steps):
             return [], None
-        texts = [ir.format_value(evs[0]) for evs in steps]
+        texts = [ir.format_value(evs[0][0]) for evs in steps]
         try:
             verify_sequence(load_domain(self.domain_path), texts)
         except InconsistentSequence as exc:
@@ -479,6 +580,34 @@ class PlanVerifier:
         return [], None
 
     # ------------------------------------------------------------ properties
+
+    def _to_refute(self, kind: str, viols: dict[str, GF]) -> GF:
+        """What a check at this horizon must refute: every violating instance, or
+        for safety, only the instances not refuted at the horizon before.
+
+        Safety is checked at every horizon of a path, in order, with the scopes of
+        the path so far; when the session's clauses only grow from one horizon to
+        the next (`Session.grows_from`), an instance (an identical ground formula)
+        refuted at h-1 has no model at h either. An instance whose ground form
+        changes with the horizon (e.g. it quantifies over time) is a new formula,
+        so it is checked again."""
+        s = self.session
+        h = s.horizon
+        incremental = (
+            kind == "safety" and self._safe_through == h - 1 and h > s.tmin and s.grows_from(h - 1)
+        )
+        key = ("to refute", kind, h, incremental)
+        g = self._viol_cache.get(key)
+        if g is not None:
+            return g
+        instances = _disjuncts(viols.values())
+        if kind == "safety":
+            self._viol_cache[("instances", h)] = set(instances)  # type: ignore[assignment]
+        if incremental:
+            before = self._viol_cache[("instances", h - 1)]
+            instances = [i for i in instances if i not in before]  # type: ignore[operator]
+        g = self._viol_cache[key] = mk_or(instances)
+        return g
 
     def _violation(self, prop: Sentence) -> GF:
         key = (prop.name, self.session.horizon)
@@ -494,10 +623,7 @@ class PlanVerifier:
         self.replay.sync()
         s = self.session
         viols = {p.name: self._violation(p) for p in props}
-        key = ("any of", kind, s.horizon)
-        any_viol = self._viol_cache.get(key)
-        if any_viol is None:
-            any_viol = self._viol_cache[key] = mk_or(viols.values())
+        any_viol = self._to_refute(kind, viols)
         if any_viol is False:
             return
         lit = s.lit(any_viol)
@@ -519,10 +645,22 @@ class PlanVerifier:
             Counterexample(model, violations),
             self._inputs_text(model, taken),
             self._path(taken),
-            {t: [ir.format_value(e) for e in evs] for t, evs in sorted(self.actions.items())},
+            self._actions_text(true),
         )
         self.counterexamples.append(cx)
         raise _Stop(PathEnd.VIOLATED, cx)
+
+    def _actions_text(self, true=None) -> dict[int, list[str]]:
+        """The events of each timepoint: in a model, those whose condition holds
+        there; without one, every event a symbolic perform may stand for."""
+        out = {}
+        for t, entries in sorted(self.actions.items()):
+            out[t] = [
+                ir.format_value(e)
+                for e, c in entries
+                if c is TRUE or true is None or evaluate(SymBool(c).build(self.session), true)
+            ]
+        return out
 
     def _inputs_text(self, model: DecModel, taken) -> dict[str, str]:
         out = {}
@@ -697,6 +835,27 @@ def _source_line(span) -> str:
     return lines[span.line - 1].strip() if 0 < span.line <= len(lines) else ""
 
 
+def _disjuncts(formulas) -> list:
+    """The instances of a disjunction of violations (its top-level disjuncts)."""
+    out = []
+    for g in formulas:
+        if g is False:
+            continue
+        if isinstance(g, Node) and g.op == "or":
+            out.extend(g.kids)
+        else:
+            out.append(g)
+    return out
+
+
+def _by_event(entries: list[tuple]) -> list[tuple]:
+    """(event, condition) pairs with one pair per event (conditions joined)."""
+    conds: dict[Any, list] = {}
+    for event, cond in entries:
+        conds.setdefault(event, []).append(cond)
+    return [(event, disj(cs)) for event, cs in conds.items()]
+
+
 def _always(_: Any) -> bool:
     return True
 
@@ -716,6 +875,9 @@ class _World:
 
     def call_function(self, name: str, args: list[Any], span) -> Any:
         return self.v.call_function(name, args, span)
+
+    def perform_options(self, options: list, step: int, span) -> Any:
+        return self.v.perform_options(options, step, span)
 
 
 class _Oracle:

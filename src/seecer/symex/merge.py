@@ -1,0 +1,100 @@
+"""Merging the two sides of a branch into one symbolic value (no path split).
+
+An `if` whose test is symbolic and whose branches only compute a value (no
+perform, no assignment, no loop, no non-local exit, no failure) need not split
+the path: both branches are evaluated and the result is a `SymChoice` whose
+options carry the test's condition ("veritesting", Avgerinos et al. 2014). The
+merge is exact: in every model the merged value is the value of the branch the
+test selects there. So `(cond ((>= (y place) 0.8) pose-a) ...)` gives one path
+with a symbolic pose instead of one path per pose.
+
+`pure` is the static half (which expressions qualify); the interpreter does the
+dynamic half: a branch that would need a decision of its own, or fails, is not
+merged (the path splits as before, so an error is only raised where it can
+really happen).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from seecer.cpl import core as c
+from seecer.symex.values import TRUE, Expr, Failed, SymBool, SymChoice, conj, disj, negation
+
+# Forms whose evaluation only computes a value from their parts.
+_VALUE_FORMS = (c.Const, c.VarRef, c.FunctionRef, c.Lambda)
+
+
+class Unmergeable(Exception):
+    """Raised inside a speculative branch: it needs a decision, or it failed."""
+
+
+def pure(e: c.Expr, program: c.Program, memo: dict[int, bool]) -> bool:
+    """Does evaluating `e` only compute a value (calls to pure natives and to
+    non-recursive pure user functions included)?"""
+    key = id(e)
+    known = memo.get(key)
+    if known is not None:
+        return known
+    memo[key] = False  # a recursive call is not pure: it might not terminate
+    result = _pure(e, program, memo)
+    memo[key] = result
+    return result
+
+
+def _pure(e: c.Expr, program: c.Program, memo: dict[int, bool]) -> bool:
+    if isinstance(e, _VALUE_FORMS):
+        return True
+    if isinstance(e, c.If):
+        return all(pure(x, program, memo) for x in (e.test, e.then, e.else_))
+    if isinstance(e, c.Seq):
+        return all(pure(x, program, memo) for x in e.exprs)
+    if isinstance(e, c.Let):
+        return all(pure(x, program, memo) for _, x in e.bindings) and pure(e.body, program, memo)
+    if isinstance(e, c.Block):  # a function's body; a return-from in it is not pure
+        return pure(e.body, program, memo)
+    if isinstance(e, c.Designator):
+        return all(pure(x, program, memo) for _, x in e.props)
+    if isinstance(e, c.Call):
+        if not isinstance(e.fn, str) or not all(pure(a, program, memo) for a in e.args):
+            return False
+        fn = program.functions.get(e.fn)
+        if fn is None:
+            return True  # a native (all are functions of their arguments) or a DEC function
+        return pure(fn.body, program, memo) and all(
+            pure(d, program, memo) for _, d in fn.params.optional
+        )
+    return False  # set, loop, block/return, perform, plan forms, fail, print
+
+
+def options_of(value: Any) -> list[tuple[Any, Expr]]:
+    """A value as (plain value, condition) options."""
+    if isinstance(value, SymChoice):
+        return list(value.options)
+    if isinstance(value, SymBool):
+        return [(True, value.expr), (None, negation(value.expr))]
+    return [(value, TRUE)]
+
+
+def merged(test: Any, then_value: Any, else_value: Any) -> list[tuple[Any, Expr]]:
+    """The options of `(if test then else)` from the options of its sides; a test
+    value that is a failure somewhere stays a failure there."""
+    true_cond, false_cond, failures = _test_conditions(test)
+    out = [(v, conj((true_cond, cond))) for v, cond in options_of(then_value)]
+    out += [(v, conj((false_cond, cond))) for v, cond in options_of(else_value)]
+    return out + failures
+
+
+def _test_conditions(value: Any) -> tuple[Expr, Expr, list[tuple[Any, Expr]]]:
+    """When a symbolic test value is true, when false, and its failure options."""
+    if isinstance(value, SymBool):
+        return value.expr, negation(value.expr), []
+    true, false, failures = [], [], []
+    for v, cond in value.options:
+        if isinstance(v, Failed):
+            failures.append((v, cond))
+        elif v is None or v is False:
+            false.append(cond)
+        else:
+            true.append(cond)
+    return disj(true), disj(false), failures
