@@ -40,8 +40,11 @@ def _fluent_text(f: tuple) -> str:
 class ConcreteWorld:
     """Steps the DEC environment one event at a time from a pinned initial state."""
 
-    def __init__(self, env: Path, initial: dict[str, bool], mapper: Mapper, dom) -> None:
+    def __init__(
+        self, env: Path, initial: dict[str, bool], mapper: Mapper, dom, workdir: Path
+    ) -> None:
         self.env = env
+        self.workdir = workdir
         self.initial = initial
         self.mapper = mapper
         self.dom = dom
@@ -56,7 +59,7 @@ class ConcreteWorld:
             lines.append(f"Happens({e},{t}).")
         lines.append("completion Happens")
         lines.append(f"range time 0 {horizon}")
-        tmp = Path(tempfile.mkdtemp()) / "pinned.e"
+        tmp = self.workdir / "pinned.e"
         tmp.write_text("\n".join(lines) + "\n")
         return tmp
 
@@ -109,28 +112,24 @@ def oracle(
     plan: Path, env: Path, binding: str | None = None, only: list[str] | None = None
 ) -> list[OracleRun]:
     program = load_plan(str(plan))
-    runs = []
-    for s0 in initial_states(env):
-        dom = load_domain(str(env))
-        mapper = Mapper(dom, Binding.load(binding))
-        world = ConcreteWorld(env, s0, mapper, dom)
-        ConcreteInterpreter(program, world, mapper).run("main", [])
-        pinned = world.pinned_file(len(world.events))
-        # The sequence verifier sets the horizon itself and replaces the events.
-        text = pinned.read_text().splitlines()
-        body = [
-            line for line in text if not line.startswith(("Happens(", "range time", "completion"))
-        ]
-        seq_file = pinned.with_name("seq.e")
-        seq_file.write_text("\n".join(body) + "\n")
-        result = verify_sequence(load_domain(str(seq_file)), world.events, only=only)
-        failing = [v.property for v in result.violations]
-        runs.append(
-            OracleRun(
-                frozenset(f for f, v in s0.items() if v),
-                list(world.events),
-                result.verdict,
-                failing,
-            )
-        )
-    return runs
+    with tempfile.TemporaryDirectory() as tmp:
+        return [_run_from(program, env, s0, binding, only, Path(tmp)) for s0 in initial_states(env)]
+
+
+def _run_from(program, env: Path, s0: dict[str, bool], binding, only, workdir: Path) -> OracleRun:
+    """One concrete run of the plan from the initial state s0, then its verdict."""
+    dom = load_domain(str(env))
+    mapper = Mapper(dom, Binding.load(binding))
+    world = ConcreteWorld(env, s0, mapper, dom, workdir)
+    ConcreteInterpreter(program, world, mapper).run("main", [])
+    pinned = world.pinned_file(len(world.events))
+    # The sequence verifier sets the horizon itself and replaces the events.
+    text = pinned.read_text().splitlines()
+    body = [line for line in text if not line.startswith(("Happens(", "range time", "completion"))]
+    seq_file = pinned.with_name("seq.e")
+    seq_file.write_text("\n".join(body) + "\n")
+    result = verify_sequence(load_domain(str(seq_file)), world.events, only=only)
+    failing = [v.property for v in result.violations]
+    return OracleRun(
+        frozenset(f for f, v in s0.items() if v), list(world.events), result.verdict, failing
+    )

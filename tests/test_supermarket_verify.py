@@ -28,11 +28,11 @@ CASES = [
 ]
 
 
-def verify(plan: str, env: str):
+def verify(plan: str, env: str, **options):
     program = load_plan(str(SUPER / plan))
     dom = load_domain(str(SUPER / env))
-    verifier = PlanVerifier(program, dom, Binding.load(str(SUPER / "binding.toml")), PlanOptions())
-    return verifier.run()
+    binding = Binding.load(str(SUPER / "binding.toml"))
+    return PlanVerifier(program, dom, binding, PlanOptions(**options)).run()
 
 
 @pytest.mark.parametrize("plan,env,verdict,prop", CASES, ids=[c[0] for c in CASES])
@@ -48,10 +48,16 @@ def test_supermarket_plan(plan: str, env: str, verdict: Verdict, prop: str | Non
 
 
 def test_shopping_demo_paths_and_plan_trace() -> None:
-    result = verify("shopping_demo.lisp", "shopping.e")
-    # Two articles on twelve shelf sections; the plan's behaviour depends on the
-    # section of each (arm and pose by y, torso by z): 12 * 11 distinct paths.
-    assert result.paths == 132
+    # Two articles on twelve shelf sections. Split at every symbolic branch and
+    # perform, the plan's behaviour depends on the section of each (arm and pose
+    # by y, torso by z): 12 * 11 distinct paths. Merged, only the branches that
+    # assign or perform split it: the arm (`setf`) by the sign of y, and on that
+    # side whether the article is far out (a `when` going to the side grasp pose):
+    # four cases per article, 4 * 4 paths.
+    assert verify("shopping_demo.lisp", "shopping.e", merge=False).paths == 132
+    merged = verify("shopping_demo.lisp", "shopping.e")
+    assert merged.verdict is Verdict.SAFE
+    assert merged.paths == 16  # the paper's count
 
 
 def test_mutant_counterexample_shows_the_wrong_pose() -> None:

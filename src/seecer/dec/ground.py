@@ -35,6 +35,14 @@ CLIP_PREDICATES = ("Clipped", "Declipped")
 OUT = Out()
 
 
+def _out() -> Out:
+    """The shared `Out`, cleared: raised again and again, it would otherwise keep
+    every traceback it was raised with (and their frames) alive."""
+    OUT.__traceback__ = None
+    OUT.__context__ = None
+    return OUT
+
+
 class AtomPool:
     """Maps ground atoms (pred, args) to SAT variables and back (cf. PySAT's IDPool)."""
 
@@ -352,9 +360,9 @@ class Grounder:
             v = fn(env)
             if v > self.tmax:
                 self.truncated = True
-                raise OUT
+                raise _out()
             if v < self.tmin:
-                raise OUT
+                raise _out()
             return v
 
         return check
@@ -469,7 +477,7 @@ class Grounder:
                 t = args[1] + 1
                 if t > self.tmax:
                     self.truncated = True
-                    raise OUT
+                    raise _out()
                 if t > self.max_time:
                     self.max_time = t
             elif tpos0 is not None:
@@ -595,7 +603,7 @@ def _checked(fn: TermFn, sort: str, dom: Domain) -> TermFn:
         def check_int(env: Env) -> ir.Value:
             v = fn(env)
             if not (isinstance(v, int) and lo <= v <= hi):
-                raise OUT
+                raise _out()
             return v
 
         return check_int
@@ -603,7 +611,7 @@ def _checked(fn: TermFn, sort: str, dom: Domain) -> TermFn:
     def check(env: Env) -> ir.Value:
         v = fn(env)
         if v not in members:
-            raise OUT
+            raise _out()
         return v
 
     return check
@@ -623,14 +631,14 @@ def _compile_arith(op: str, left: TermFn, right: TermFn) -> TermFn:
 
 def _div(a: int, b: int) -> int:
     if b == 0:
-        raise OUT
+        raise _out()
     q = abs(a) // abs(b)
     return q if (a >= 0) == (b >= 0) else -q
 
 
 def _mod(a: int, b: int) -> int:
     if b == 0:
-        raise OUT
+        raise _out()
     return a - b * _div(a, b)
 
 
