@@ -162,16 +162,10 @@ def _run(plan: Path, env: Path, **opts):
 
 
 def _answer(result) -> tuple:
-    """What --jobs must not change: verdict, paths, and each counterexample's path,
-    actions and failing instances (the model may differ where the path leaves it open)."""
-    cxs = [
-        (
-            [p.what for p in cx.path],
-            cx.actions,
-            [(v.property, v.instance_text(), v.time) for v in cx.counterexample.violations],
-        )
-        for cx in result.counterexamples
-    ]
+    """What --jobs must not change: verdict, paths and how each ended, and the path
+    of each counterexample. (Its model may differ where the path leaves it open,
+    and with it the events a symbolic perform took and the instances it breaks.)"""
+    cxs = [[p.what for p in cx.path] for cx in result.counterexamples]
     ends = [r.end for r in result.exploration.records]
     return result.verdict, result.paths, ends, cxs, result.exploration.complete
 

@@ -7,9 +7,11 @@ shares everything built so far (the grounded session, the solver's clauses,
 the caches) instead of grounding again in every worker.
 
 The parts are merged in depth-first order, the order the sequential search
-would have met them: the first counterexample, the inconsistency, and the point
-where a search that stops early stops are those of the sequential search, so
-`--jobs` changes the time taken, never the answer.
+would have met them: the verdict, the paths, the path of the first
+counterexample, the inconsistency, and the point where a search that stops
+early stops are those of the sequential search, so `--jobs` changes the time
+taken, never the answer. (The model shown for a counterexample comes from
+another solver's state, so it may differ where the path leaves it open.)
 """
 
 from __future__ import annotations
