@@ -199,7 +199,8 @@ def main(argv: list[str] | None = None) -> int:
         "paper s",
         "speed-up",
     ]
-    print(table(results, headers))
+    if results:
+        print(table(results, headers))
     for r in results:
         if r["failing"]:
             print(f"  {r['plan']}: fails {r['failing']}")
