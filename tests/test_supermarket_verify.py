@@ -68,3 +68,26 @@ def test_mutant_counterexample_shows_the_wrong_pose() -> None:
     assert "Going(DetectionPose)" in events
     assert any(e.startswith("PickingUp(") for e in events)
     assert any(step.source for step in cx.path)  # decisions point at plan lines
+
+
+def test_shelf_filling_with_four_objects_pinned(tmp_path: Path) -> None:
+    """Regression: one initial state of the 4-object scaling variant. Milk must wait
+    for Denkmit to leave TopLeft; the plan then places it there (the concrete run in
+    tests/test_supermarket_plans.py style agrees). A concretized list of detected
+    places that kept its symbolic elements once made this Unsafe."""
+    scaling = SUPER / "scaling"
+    env = tmp_path / "pinned.e"
+    text = (scaling / "shelf_filling_4.e").read_text()
+    text = text.replace("load ../supermarket.e", f"load {SUPER / 'supermarket.e'}")
+    env.write_text(
+        text + "HoldsAt(At(Denkmit,TopLeft),0).\nHoldsAt(At(Dove,TableB),0).\n"
+        "HoldsAt(At(Heitmann,BottomFarLeft),0).\nHoldsAt(At(Milk,MiddleLeft),0).\n"
+        "HoldsAt(RobotAt(DetectionPose),0).\nHoldsAt(Torso(High),0).\n"
+    )
+    for merge in (True, False):
+        program = load_plan(str(scaling / "shelf_filling_4.lisp"))
+        binding = Binding.load(str(scaling / "binding.toml"))
+        result = PlanVerifier(
+            program, load_domain(str(env)), binding, PlanOptions(merge=merge)
+        ).run()
+        assert result.verdict is Verdict.SAFE, (merge, result.reasons)

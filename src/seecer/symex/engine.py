@@ -144,7 +144,8 @@ class SymbolicInterpreter(Interpreter):
             chosen = self.oracle.choose(value, span)
             if isinstance(chosen, Failed):
                 raise chosen.error
-            return chosen
+            # an option may itself hold symbolic values (a list of detected places)
+            return self.concrete(chosen, span)
         if isinstance(value, Failed):
             raise value.error
         if isinstance(value, tuple):
@@ -283,7 +284,9 @@ class SymbolicInterpreter(Interpreter):
             elif isinstance(a, SymBool):
                 opts = [(True, a.expr), (None, a.negate().expr)]
             elif isinstance(a, tuple) and any(is_symbolic(x) for x in a):
-                return NOT_HANDLED
+                if name not in _STRUCTURAL:
+                    return NOT_HANDLED
+                opts = [(a, TRUE)]  # a list function only moves the elements around
             else:
                 opts = [(a, TRUE)]
             size *= len(opts)
