@@ -109,14 +109,13 @@ def _fixed_time(f: ir.Formula, dom: Domain) -> int | None:
     """For a sentence whose every time argument is a constant (no time variable, no
     `End`): the latest of them, else None. Such a sentence is complete from that
     layer on, e.g. the facts of an initial state."""
+    times: list[ir.Term] = []
     for g in ir.subformulas(f):
         if isinstance(g, ir.FQuant) and any(srt == "time" for _, srt in g.variables):
             return None
-        if isinstance(g, ir.FAtom) and g.pred == "Happens":
-            return None  # narrative facts take part in the completion of Happens
-    times: list[ir.Term] = []
-    for g in ir.subformulas(f):
         if isinstance(g, ir.FAtom):
+            if g.pred == "Happens":
+                return None  # narrative facts take part in the completion of Happens
             sorts = dom.symbols[g.pred].arg_sorts
             times.extend(a for a, srt in zip(g.args, sorts, strict=False) if srt == "time")
     for t in ir.terms_of(f):

@@ -422,8 +422,9 @@ class SymbolicInterpreter(Interpreter):
 
     def _perform(self, e: c.Perform, env: Env) -> Any:
         desig = self.eval(e.designator, env)
-        if self.merge_branches and _holds_symbolic(desig):
-            options = _designator_options(desig)
+        leaves = _leaves(desig) if self.merge_branches else []
+        if leaves:
+            options = _designator_options(desig, leaves)
             if options is not None:
                 plains = [(d if isinstance(d, Failed) else d.to_plain(), c) for d, c in options]
                 step = self.clock
@@ -449,36 +450,28 @@ class SymbolicInterpreter(Interpreter):
 PERFORM_LIMIT = 64  # concrete designators one symbolic perform may stand for
 
 
-def _holds_symbolic(value: Any) -> bool:
-    if is_symbolic(value) or isinstance(value, Failed):
-        return True
-    if isinstance(value, tuple):
-        return any(_holds_symbolic(v) for v in value)
-    if isinstance(value, DesignatorValue):
-        return any(_holds_symbolic(v) for _, v in value.props)
-    if isinstance(value, Vec3):
-        return any(_holds_symbolic(x) for x in (value.x, value.y, value.z))
-    if isinstance(value, Pose):
-        return _holds_symbolic(value.origin)
-    return False
+def _leaves(value: Any) -> list:
+    """The symbolic values (and failures) inside a value, each once, in order."""
+    out: list = []
 
+    def walk(v: Any) -> None:
+        if is_symbolic(v) or isinstance(v, Failed):
+            if v not in out:
+                out.append(v)
+        elif isinstance(v, tuple):
+            for x in v:
+                walk(x)
+        elif isinstance(v, DesignatorValue):
+            for _, x in v.props:
+                walk(x)
+        elif isinstance(v, Vec3):
+            for x in (v.x, v.y, v.z):
+                walk(x)
+        elif isinstance(v, Pose):
+            walk(v.origin)
 
-def _leaves(value: Any, out: list) -> None:
-    """The symbolic values inside a value, each once, in order."""
-    if is_symbolic(value) or isinstance(value, Failed):
-        if value not in out:
-            out.append(value)
-    elif isinstance(value, tuple):
-        for v in value:
-            _leaves(v, out)
-    elif isinstance(value, DesignatorValue):
-        for _, v in value.props:
-            _leaves(v, out)
-    elif isinstance(value, Vec3):
-        for x in (value.x, value.y, value.z):
-            _leaves(x, out)
-    elif isinstance(value, Pose):
-        _leaves(value.origin, out)
+    walk(value)
+    return out
 
 
 def _substitute(value: Any, chosen: dict) -> Any:
@@ -497,14 +490,12 @@ def _substitute(value: Any, chosen: dict) -> Any:
     return value
 
 
-def _designator_options(desig: Any) -> list[tuple[Any, Expr]] | None:
-    """The concrete designators a symbolic one stands for, each with its condition
-    (a `Failed` in place of a designator where a value in it is a failure); None
-    when there are too many, or one is not concrete."""
+def _designator_options(desig: Any, leaves: list) -> list[tuple[Any, Expr]] | None:
+    """The concrete designators a symbolic one (with these `_leaves`) stands for,
+    each with its condition (a `Failed` in place of a designator where a value in it
+    is a failure); None when there are too many, or one is not concrete."""
     import itertools
 
-    leaves: list = []
-    _leaves(desig, leaves)
     choices = []
     size = 1
     for leaf in leaves:
@@ -525,7 +516,7 @@ def _designator_options(desig: Any) -> list[tuple[Any, Expr]] | None:
             out.append((failed, cond))
             continue
         concrete = _substitute(desig, {leaf: v for leaf, (v, _) in zip(leaves, combo, strict=True)})
-        if not isinstance(concrete, DesignatorValue) or _holds_symbolic(concrete):
+        if not isinstance(concrete, DesignatorValue) or _leaves(concrete):
             return None
         out.append((concrete, cond))
     return out or None

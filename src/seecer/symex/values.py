@@ -76,30 +76,28 @@ def negation(x: Expr) -> Expr:
     return _make("not", x)
 
 
-def conj(parts: Iterable[Expr]) -> Expr:
-    """The conjunction, simplified on constants."""
+def _junction(kind: str, parts: Iterable[Expr], unit: Expr, zero: Expr) -> Expr:
+    """An "and"/"or" simplified on constants: `unit` parts drop out, a `zero` part
+    decides it."""
     kept = []
     for p in parts:
-        if p is FALSE:
-            return FALSE
-        if p is not TRUE:
+        if p is zero:
+            return zero
+        if p is not unit:
             kept.append(p)
     if not kept:
-        return TRUE
-    return kept[0] if len(kept) == 1 else _make("and", tuple(kept))
+        return unit
+    return kept[0] if len(kept) == 1 else _make(kind, tuple(kept))
+
+
+def conj(parts: Iterable[Expr]) -> Expr:
+    """The conjunction, simplified on constants."""
+    return _junction("and", parts, TRUE, FALSE)
 
 
 def disj(parts: Iterable[Expr]) -> Expr:
     """The disjunction, simplified on constants."""
-    kept = []
-    for p in parts:
-        if p is TRUE:
-            return TRUE
-        if p is not FALSE:
-            kept.append(p)
-    if not kept:
-        return FALSE
-    return kept[0] if len(kept) == 1 else _make("or", tuple(kept))
+    return _junction("or", parts, FALSE, TRUE)
 
 
 @dataclass(frozen=True)

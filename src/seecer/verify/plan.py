@@ -188,6 +188,7 @@ class PlanVerifier:
         self.returnval = dom.symbols.get("ReturnVal")
         self._safe_through = self.session.tmin
         self._viol_cache: dict[tuple, GF] = {}
+        self._instances: dict[int, set] = {}  # the safety instances at each horizon
         self._options_cache: dict[tuple, list] = {}
         self._perform_checks: dict[tuple, bool] = {}
         self._native_cache: dict = {}
@@ -528,19 +529,12 @@ class PlanVerifier:
     def _options_survive(self, step: int, entries: list[tuple]) -> None:
         """Every option of a symbolic perform still has a model once its event
         happened (at most one solver call per option)."""
-        s = self.session
-        built = [SymBool(c).build(s) for _, c in entries]
-        open_ = list(range(len(entries)))
-        while open_:
-            some = mk_or(built[i] for i in open_)
-            result = s.solve([] if some is True else [s.lit(some)])
-            if result is None:
-                raise _Stop(PathEnd.UNKNOWN)
-            if not result:
-                self.actions[step] = [(entries[open_[0]][0], TRUE)]
-                self._inconsistent(step)
-            true = s.backend.model_view()
-            open_ = [i for i in open_ if not evaluate(built[i], true)]
+        built = {i: SymBool(c).build(self.session) for i, (_, c) in enumerate(entries)}
+        survivors = self._with_models(built, list(built))
+        lost = [i for i in built if i not in survivors]
+        if lost:
+            self.actions[step] = [(entries[lost[0]][0], TRUE)]
+            self._inconsistent(step)
 
     def _ensure_consistent(self) -> None:
         """The path so far has a model, or it is reported as an inconsistency."""
@@ -602,10 +596,10 @@ class PlanVerifier:
             return g
         instances = _disjuncts(viols.values())
         if kind == "safety":
-            self._viol_cache[("instances", h)] = set(instances)  # type: ignore[assignment]
+            self._instances[h] = set(instances)
         if incremental:
-            before = self._viol_cache[("instances", h - 1)]
-            instances = [i for i in instances if i not in before]  # type: ignore[operator]
+            before = self._instances[h - 1]
+            instances = [i for i in instances if i not in before]
         g = self._viol_cache[key] = mk_or(instances)
         return g
 
@@ -749,13 +743,26 @@ class PlanVerifier:
         s = self.session
         known = self.knowledge
         built = {o: conds[o].build(s) for o in options}
-        found: list = []
         open_ = [
             o for o in options if built[o] is not False and known.value(conds[o].expr) is not False
         ]
+        found = self._with_models(built, open_)
+        result = [o for o in options if o in found]
+        if not result:
+            self._ensure_consistent()  # no option at all: is the path itself possible?
+        self._options_cache[key] = result
+        return result
+
+    def _with_models(self, built: dict[Any, GF], candidates: list) -> list:
+        """The candidates whose formula has a model in the current scope: ask for a
+        model of some candidate not found yet, note all it satisfies, repeat (at
+        most one solver call per candidate, plus one that finds no model)."""
+        s = self.session
+        found: list = []
+        open_ = list(candidates)
         while open_:
-            some_open = mk_or(built[o] for o in open_)
-            result = s.solve([] if some_open is True else [s.lit(some_open)])
+            some = mk_or(built[o] for o in open_)
+            result = s.solve([] if some is True else [s.lit(some)])
             if result is None:
                 raise _Stop(PathEnd.UNKNOWN)
             if not result:
@@ -764,11 +771,7 @@ class PlanVerifier:
             hit = [o for o in open_ if evaluate(built[o], true)]
             found.extend(hit)
             open_ = [o for o in open_ if o not in hit]
-        result = [o for o in options if o in found]
-        if not result:
-            self._ensure_consistent()  # no option at all: is the path itself possible?
-        self._options_cache[key] = result
-        return result
+        return found
 
     def _forced(self, conds: dict) -> Any:
         """The one option of a choice the path's known literals leave, if they make it
