@@ -39,6 +39,7 @@ if __package__ in (None, ""):
     sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from benchmarks.clingo_runner import INSTANCES, run_clingo  # noqa: E402
+from benchmarks.machine import cpu_name  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
 SEECER_WORKER = HERE / "_seecer_worker.py"
@@ -191,14 +192,7 @@ def compare(
 
 
 def machine_info() -> dict[str, str]:
-    cpu = platform.processor() or platform.machine()
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                cpu = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
+    cpu = cpu_name()
     mem = ""
     try:
         for line in Path("/proc/meminfo").read_text().splitlines():
