@@ -416,16 +416,15 @@ class PlanVerifier:
         if self.session.rebuild:
             return NOT_HANDLED  # conditions are over one grounding's variables
         failing = disj(cond for plain, cond in options if isinstance(plain, Failed))
-        by_event: dict[Any, list] = {}
+        events = []
         for plain, cond in options:
             if isinstance(plain, Failed):
                 continue
             try:
-                event = self.mapper.event_for(plain, "perform")
+                events.append((self.mapper.event_for(plain, "perform"), cond))
             except SeecerError:
                 return NOT_HANDLED  # split: report the error only where it can happen
-            by_event.setdefault(event, []).append(cond)
-        entries = [(event, disj(conds)) for event, conds in by_event.items()]
+        entries = _by_event(events)
         conds = [c for _, c in entries]
         both = [conj((a, b)) for i, a in enumerate(conds) for b in conds[i + 1 :]]
         refute = disj([failing, *both])
