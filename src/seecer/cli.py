@@ -38,7 +38,9 @@ def _dec(args: argparse.Namespace) -> int:
             file=sys.stderr,
         )
     result = run(dom, args.models, solver=args.solver)
-    if args.json:
+    if _reports(args, lambda: _views().from_dec(result, args.solver)):
+        pass
+    elif args.json:
         print(json.dumps(json_report(result, args.solver), indent=2))
     else:
         print(text_report(result, args.solver))
@@ -63,11 +65,31 @@ def _sequence(args: argparse.Namespace) -> int:
         raise
     for note in result.warnings:
         print(note, file=sys.stderr)
-    if args.json:
+    if _reports(args, lambda: _views().from_sequence(result)):
+        pass
+    elif args.json:
         print(json.dumps(json_report(result), indent=2))
     else:
         print(text_report(result))
     return result.verdict.exit_code
+
+
+def _views():
+    from seecer.report import view
+
+    return view
+
+
+def _reports(args: argparse.Namespace, make_view) -> bool:
+    """Write the `--html` report; True when it took stdout (`--html -`), so the
+    text or JSON report is not printed over it."""
+    target = getattr(args, "html", None)
+    if target is None:
+        return False
+    from seecer.report.html import write_html
+
+    write_html(make_view(), target)
+    return target == "-"
 
 
 def _jobs(jobs: int, backend: str) -> int:
@@ -141,7 +163,9 @@ def _verify(args: argparse.Namespace) -> int:
             "every property would hold vacuously"
             + (f"; these sentences clash:{lines}" if core else "")
         )
-    if args.json:
+    if _reports(args, lambda: _views().from_plan(result, args.plan, args.env)):
+        pass
+    elif args.json:
         print(json.dumps(json_report(result), indent=2))
     else:
         print(text_report(result))
@@ -185,6 +209,16 @@ def _add_include(parser: argparse.ArgumentParser) -> None:
     )
 
 
+def _add_html(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--html",
+        metavar="FILE",
+        default=None,
+        help="also write a self-contained HTML report to FILE ('-': to stdout, instead of "
+        "the text report)",
+    )
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="seecer",
@@ -207,6 +241,7 @@ def build_parser() -> argparse.ArgumentParser:
     dec.add_argument(
         "--solver", default="cadical153", help="PySAT solver name (default: cadical153)"
     )
+    _add_html(dec)
     dec.set_defaults(func=_dec)
 
     seq = sub.add_parser(
@@ -246,6 +281,7 @@ def build_parser() -> argparse.ArgumentParser:
         default="glucose4",
         help="PySAT solver name (default: glucose4; CaDiCaL cannot be interrupted by --timeout)",
     )
+    _add_html(seq)
     seq.set_defaults(func=_sequence)
     ver = sub.add_parser(
         "verify",
@@ -291,6 +327,7 @@ def build_parser() -> argparse.ArgumentParser:
         action="store_true",
         help="split the path at every symbolic branch and perform (slower; for comparison)",
     )
+    _add_html(ver)
     ver.set_defaults(func=_verify)
     return parser
 

@@ -88,6 +88,9 @@ class PlanCounterexample:
     inputs: dict[str, str]
     path: list[PathStep]
     actions: dict[int, list[str]]
+    # Where each timepoint's performs are in the plan (for reports that link an
+    # action to its plan line; several for the performs of one `cpl:par`).
+    action_spans: dict[int, list[Any]] = field(default_factory=dict)
 
     def to_json(self) -> dict:
         data = self.counterexample.to_json()
@@ -377,6 +380,7 @@ class PlanVerifier:
         self.knowledge = Knowledge()
         self._safe_through = self.session.tmin  # safety refuted up to this horizon
         self.actions: dict[int, list[tuple]] = {}  # (event, condition) per timepoint
+        self.action_spans: dict[int, list[Any]] = {}  # the performs' spans per timepoint
         self.pending: tuple[int, list[tuple], list] | None = None
         world = _World(self)
         interp = SymbolicInterpreter(
@@ -446,6 +450,7 @@ class PlanVerifier:
         if self.pending is not None and self.pending[0] == step:
             self.pending[1].extend(entries)
             self.pending[2].append(defined)
+            self.action_spans.setdefault(step, []).append(span)
             return
         if self.pending is not None and step <= self.pending[0]:
             raise CplError("a perform inside PAR after a decision on a sibling", span)
@@ -453,6 +458,7 @@ class PlanVerifier:
         if step >= self.options.max_depth:
             raise _Stop(PathEnd.CUT, None) from None
         self.pending = (step, list(entries), [defined])
+        self.action_spans[step] = [span]
 
     def _return_value(self, step: int) -> Any:
         rv = self.returnval
@@ -639,6 +645,7 @@ class PlanVerifier:
             self._inputs_text(model, taken),
             self._path(taken),
             self._actions_text(true),
+            {t: list(spans) for t, spans in self.action_spans.items() if t in self.actions},
         )
         self.counterexamples.append(cx)
         raise _Stop(PathEnd.VIOLATED, cx)
