@@ -104,7 +104,7 @@ def test_verify_safe_report_has_the_path_tree(tmp_path: Path) -> None:
     assert p.find("span", id="verdict")[0]["data-verdict"] == "safe"
     assert {a["data-status"] for a in p.find("tr", cls="prop")} == {"holds"}
     assert p.find("section", id="paths")
-    assert "start <span class=\"count\">4 paths</span>" in text
+    assert 'start <span class="count">4 paths</span>' in text
     assert not p.find("section", cls="counterexample")
 
 
