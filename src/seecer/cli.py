@@ -23,7 +23,8 @@ EXIT_INTERNAL = 70
 
 def _dec(args: argparse.Namespace) -> int:
     from seecer.dec.reasoner import load_domain, run
-    from seecer.dec.report import json_report, text_report
+    from seecer.dec.report import text_report
+    from seecer.report.shared_json import dec_json
 
     if args.models < 0:
         raise SeecerError("--models must be 0 (all) or a positive number")
@@ -41,7 +42,7 @@ def _dec(args: argparse.Namespace) -> int:
     if _reports(args, lambda: _views().from_dec(result, args.solver)):
         pass
     elif args.json:
-        print(json.dumps(json_report(result, args.solver), indent=2))
+        print(json.dumps(dec_json(result, args.solver), indent=2))
     else:
         print(text_report(result, args.solver))
     return EXIT_OK
@@ -49,29 +50,53 @@ def _dec(args: argparse.Namespace) -> int:
 
 def _sequence(args: argparse.Namespace) -> int:
     from seecer.dec.reasoner import load_domain
-    from seecer.verify.report import json_report, text_report
+    from seecer.report.shared_json import sequence_json
+    from seecer.verify.report import text_report
     from seecer.verify.sequence import InconsistentSequence, verify_sequence
 
+    actions, lines = _actions(args)
     dom = load_domain(args.file, args.include)
     try:
         result = verify_sequence(
-            dom, args.actions, only=args.only, solver=args.solver, timeout=args.timeout
+            dom, actions, only=args.only, solver=args.solver, timeout=args.timeout
         )
     except InconsistentSequence as exc:
         for note in exc.warnings:
             print(note, file=sys.stderr)
         if args.json:
             print(json.dumps(exc.to_json(), indent=2))
+            args.json_done = True
         raise
     for note in result.warnings:
         print(note, file=sys.stderr)
-    if _reports(args, lambda: _views().from_sequence(result)):
+    code = result.verdict.exit_code
+    if _reports(args, lambda: _views().from_sequence(result, lines), code):
         pass
     elif args.json:
-        print(json.dumps(json_report(result), indent=2))
+        print(json.dumps(sequence_json(result), indent=2))
     else:
         print(text_report(result))
-    return result.verdict.exit_code
+    return code
+
+
+def _actions(args: argparse.Namespace) -> tuple[list[str], dict[int, tuple[str, int]]]:
+    """The actions of `seecer sequence`: the command line's, then those of
+    `--actions FILE` (one per line; blank lines and `;` comments skipped), and
+    where each file action is written (for reports)."""
+    actions = list(args.actions)
+    lines: dict[int, tuple[str, int]] = {}
+    if args.actions_file is not None:
+        try:
+            with open(args.actions_file, encoding="utf-8") as fh:
+                text = fh.read()
+        except OSError as exc:
+            raise SeecerError(f"--actions {args.actions_file}: {exc.strerror}") from None
+        for number, raw in enumerate(text.splitlines(), start=1):
+            item = raw.split(";", 1)[0].strip()
+            if item:
+                lines[len(actions)] = (args.actions_file, number)
+                actions.append(item)
+    return actions, lines
 
 
 def _views():
@@ -80,16 +105,26 @@ def _views():
     return view
 
 
-def _reports(args: argparse.Namespace, make_view) -> bool:
-    """Write the `--html` report; True when it took stdout (`--html -`), so the
-    text or JSON report is not printed over it."""
+def _reports(args: argparse.Namespace, make_view, exit_code: int = EXIT_OK) -> bool:
+    """Write the `--html` report and the `--format sarif` log; True when one of
+    them took stdout (`--html -`, SARIF), so the text or JSON report is not
+    printed over it."""
     target = getattr(args, "html", None)
-    if target is None:
+    sarif = getattr(args, "format", None) == "sarif"
+    if target is None and not sarif:
         return False
-    from seecer.report.html import write_html
+    if sarif and target == "-":
+        raise SeecerError("--html - and --format sarif both write to stdout: give --html FILE")
+    view = make_view()
+    if target is not None:
+        from seecer.report.html import write_html
 
-    write_html(make_view(), target)
-    return target == "-"
+        write_html(view, target)
+    if sarif:
+        from seecer.report.sarif import sarif_log
+
+        print(json.dumps(sarif_log(view, exit_code), indent=2))
+    return target == "-" or sarif
 
 
 def _jobs(jobs: int, backend: str) -> int:
@@ -111,9 +146,10 @@ def _jobs(jobs: int, backend: str) -> int:
 
 def _verify(args: argparse.Namespace) -> int:
     from seecer.dec.reasoner import load_domain
+    from seecer.report.shared_json import verify_json
     from seecer.verify.binding import Binding
     from seecer.verify.plan import PlanOptions, PlanVerifier, load_plan
-    from seecer.verify.plan_report import json_report, text_report
+    from seecer.verify.plan_report import text_report
 
     inputs: dict[str, str] = {}
     for item in args.input:
@@ -155,6 +191,7 @@ def _verify(args: argparse.Namespace) -> int:
         data = {"verdict": "inconsistent", "inconsistency": result.inconsistency}
         if args.json:
             print(json.dumps(data, indent=2))
+            args.json_done = True
         core = result.inconsistency.get("core") or []
         lines = "".join(f"\n  {c}" for c in core)
         raise SeecerError(
@@ -163,13 +200,14 @@ def _verify(args: argparse.Namespace) -> int:
             "every property would hold vacuously"
             + (f"; these sentences clash:{lines}" if core else "")
         )
-    if _reports(args, lambda: _views().from_plan(result, args.plan, args.env)):
+    code = result.verdict.exit_code
+    if _reports(args, lambda: _views().from_plan(result, args.plan, args.env), code):
         pass
     elif args.json:
-        print(json.dumps(json_report(result), indent=2))
+        print(json.dumps(verify_json(result), indent=2))
     else:
         print(text_report(result))
-    return result.verdict.exit_code
+    return code
 
 
 def _run_with_progress(verifier):
@@ -209,6 +247,16 @@ def _add_include(parser: argparse.ArgumentParser) -> None:
     )
 
 
+def _add_format(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    parser.add_argument(
+        "--format",
+        choices=["text", "json", "sarif"],
+        default=None,
+        help="output format (default: text; json is --json; sarif: a SARIF 2.1.0 log)",
+    )
+
+
 def _add_html(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--html",
@@ -225,6 +273,9 @@ def build_parser() -> argparse.ArgumentParser:
         description="Prove robot plans safe against a Discrete Event Calculus model, "
         "or show how they fail.",
     )
+    from seecer import __version__
+
+    parser.add_argument("--version", action="version", version=f"seecer {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
     dec = sub.add_parser(
         "dec",
@@ -268,7 +319,14 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="NAME",
         help="check only this property (repeatable)",
     )
-    seq.add_argument("--json", action="store_true", help="print one JSON object")
+    seq.add_argument(
+        "--actions",
+        dest="actions_file",
+        metavar="FILE",
+        default=None,
+        help="read the actions from FILE, one per line, after any given as arguments",
+    )
+    _add_format(seq)
     seq.add_argument(
         "--timeout",
         type=float,
@@ -306,9 +364,15 @@ def build_parser() -> argparse.ArgumentParser:
         "(default: binding.toml beside the environment, if there is one)",
     )
     _add_include(ver)
-    ver.add_argument("--only", action="append", default=[], metavar="NAME")
+    ver.add_argument(
+        "--only",
+        action="append",
+        default=[],
+        metavar="NAME",
+        help="check only this property (repeatable)",
+    )
     ver.add_argument("--all", action="store_true", help="collect every counterexample")
-    ver.add_argument("--json", action="store_true", help="print one JSON object")
+    _add_format(ver)
     ver.add_argument("--max-steps", type=int, default=100_000, help="evaluation steps per path")
     ver.add_argument("--max-paths", type=int, default=10_000, help="paths in total")
     ver.add_argument("--max-depth", type=int, default=200, help="timepoints per path")
@@ -361,12 +425,21 @@ def _main(argv: Sequence[str] | None = None) -> int:
         args = parser.parse_args(argv)
     except SystemExit as exc:
         return int(exc.code or 0)
+    if getattr(args, "format", None) == "json":
+        args.json = True
+    elif getattr(args, "format", None) == "sarif" and args.json:
+        print("seecer: error: --json and --format sarif: choose one", file=sys.stderr)
+        return EXIT_BAD_INPUT
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         try:
             return args.func(args)
         except SeecerError as exc:
             print(f"seecer: error: {exc}" if exc.span is None else str(exc), file=sys.stderr)
+            if getattr(args, "json", False) and not getattr(args, "json_done", False):
+                from seecer.report.shared_json import error_json
+
+                print(json.dumps(error_json(exc), indent=2))
             return EXIT_BAD_INPUT
         except BrokenPipeError:
             return EXIT_OK

@@ -461,8 +461,12 @@ def sequence_properties(result: Any) -> list[PropertyRow]:
     ]
 
 
-def from_sequence(result: Any) -> ReportView:
-    """The view of a `SequenceResult` (`seecer sequence`)."""
+def from_sequence(
+    result: Any, action_lines: dict[int, tuple[str, int]] | None = None
+) -> ReportView:
+    """The view of a `SequenceResult` (`seecer sequence`); `action_lines` says
+    where (file, line) the action of each timepoint is written, when it was read
+    from an `--actions` file."""
     props = sequence_properties(result)
     failing = [p.name for p in props if p.status == "fails"]
     label = result.verdict.label
@@ -475,6 +479,9 @@ def from_sequence(result: Any) -> ReportView:
     cxs = []
     for k, c in enumerate(result.counterexamples, 1):
         grid = grid_of(c.model, c.violations)
+        for e in grid.events:
+            file, line = (action_lines or {}).get(e.time, ("", 0))
+            e.file, e.line, e.column = file, line, 1 if line else 0
         cxs.append(
             CounterexampleView(f"counterexample {k}", grid.failures, c.initial_state(), grid)
         )
