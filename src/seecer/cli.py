@@ -192,14 +192,9 @@ def _verify(args: argparse.Namespace) -> int:
         if args.json:
             print(json.dumps(data, indent=2))
             args.json_done = True
-        core = result.inconsistency.get("core") or []
-        lines = "".join(f"\n  {c}" for c in core)
-        raise SeecerError(
-            f"the environment contradicts the plan's actions at timepoint "
-            f"{result.inconsistency['time']} (actions {result.inconsistency['actions']}): "
-            "every property would hold vacuously"
-            + (f"; these sentences clash:{lines}" if core else "")
-        )
+        from seecer.api import plan_inconsistency_message
+
+        raise SeecerError(plan_inconsistency_message(result.inconsistency))
     code = result.verdict.exit_code
     if _reports(args, lambda: _views().from_plan(result, args.plan, args.env), code):
         pass

@@ -60,6 +60,14 @@ class Verdict(enum.IntEnum):
     UNKNOWN = 1
     SAFE = 2
 
+    def __str__(self) -> str:
+        """`safe`, `unsafe` or `unknown` (an IntEnum would print its number, and
+        `print(verdict)` showing 0 for Unsafe reads like exit code 0, Safe)."""
+        return self.label
+
+    def __format__(self, spec: str) -> str:
+        return format(self.label, spec)
+
     @property
     def label(self) -> str:
         return self.name.lower()
@@ -198,6 +206,16 @@ def parse_action(dom: Domain, text: str, index: int) -> ir.Value:
     if not isinstance(f, st.Atom):
         raise _action_error(index, text, "an action must be one ground event term", 1)
     return _resolve_app(dom, f.pred, f.args, f.span, "event", index, text, top=True)
+
+
+def _action_text(action: object, index: int) -> str:
+    """An action given as text, or as a tuple (`("PickUp", "Robot1", "Cup")`)."""
+    if isinstance(action, str):
+        return action
+    if isinstance(action, tuple | list) and action and isinstance(action[0], str):
+        name, args = action[0], [str(a) for a in action[1:]]
+        return f"{name}({', '.join(args)})" if args else name
+    raise _action_error(index, str(action), "an action is a string or a tuple (event, args...)")
 
 
 def _describe_symbol(dom: Domain, name: str) -> str:
@@ -470,14 +488,15 @@ def _inconsistency(problem: _Problem, solver: str) -> InconsistentSequence:
 
 def verify_sequence(
     domain: Domain,
-    actions: Sequence[str],
+    actions: Sequence[str | tuple],
     only: Sequence[str] | None = None,
     solver: str = DEFAULT_SOLVER,
     timeout: float | None = None,
 ) -> SequenceResult:
     """Check a fixed sequence of actions against the domain's safety and goal properties.
 
-    `actions` are event terms as text (`Left`, `PickUp(Robot1, Cup)`); action i
+    `actions` are event terms as text (`Left`, `PickUp(Robot1, Cup)`) or tuples
+    (`("PickUp", "Robot1", "Cup")`); action i
     happens at timepoint i-1 and the horizon is 0..len(actions). `domain` is not
     modified. Raises SeecerError for bad input and InconsistentSequence when
     environment + sequence have no model.
@@ -495,8 +514,9 @@ def verify_sequence(
     props = select_properties(domain, only)
     n = len(actions)
     dom, notes = prepare_domain(domain, n)
+    texts = [_action_text(a, i) for i, a in enumerate(actions, 1)]
     resolved = [
-        Action(i, text, parse_action(dom, text, i), i - 1) for i, text in enumerate(actions, 1)
+        Action(i, text, parse_action(dom, text, i), i - 1) for i, text in enumerate(texts, 1)
     ]
     problem = _encode(dom, resolved)
     enc = problem.enc
