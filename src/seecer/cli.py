@@ -185,7 +185,9 @@ def _verify(args: argparse.Namespace) -> int:
         if os.path.exists(beside):
             binding_path = beside
             print(f"note: using the binding {os.path.relpath(beside)}", file=sys.stderr)
-    verifier = PlanVerifier(program, dom, Binding.load(binding_path), options, domain_path=args.env)
+    binding = Binding.load(binding_path)
+    _lint(args.plan, dom, binding)
+    verifier = PlanVerifier(program, dom, binding, options, domain_path=args.env)
     result = _run_with_progress(verifier)
     if result.inconsistency is not None:
         data = {"verdict": "inconsistent", "inconsistency": result.inconsistency}
@@ -203,6 +205,15 @@ def _verify(args: argparse.Namespace) -> int:
     else:
         print(text_report(result))
     return code
+
+
+def _lint(plan_path: str, dom, binding) -> None:
+    """Warn (stderr) about plan forms that are legal but likely mistakes."""
+    from seecer.cpl.reader import read_file
+    from seecer.verify.lints import lint_plan
+
+    for warning in lint_plan(read_file(plan_path), dom, binding):
+        print(warning, file=sys.stderr)
 
 
 def _run_with_progress(verifier):

@@ -14,6 +14,19 @@ class NativeError(Exception):
     """A builtin applied to values it does not accept (the interpreter adds the span)."""
 
 
+def shown(value: Any) -> str:
+    """A value as an error message shows it: printed like Lisp, never a Python repr."""
+    from seecer.cpl.values import Failure, lisp_text
+
+    lisp = (type(None), bool, int, Fraction, str, Keyword, Symbol, tuple, DesignatorValue, Vec3)
+    if isinstance(value, lisp + (Failure,)):
+        return lisp_text(value)
+    origin = getattr(value, "origin", None)
+    if origin:
+        return f"a symbolic value ({origin})"
+    return f"#<{type(value).__name__.upper()}>"
+
+
 def lisp_list(items: Any) -> tuple | None:
     """A Lisp list from Python items: NIL when empty."""
     items = tuple(items)
@@ -26,7 +39,7 @@ def as_list(value: Any) -> tuple:
         return ()
     if isinstance(value, tuple):
         return value
-    raise NativeError(f"not a list: {value!r}")
+    raise NativeError(f"not a list: {shown(value)}")
 
 
 def truth(flag: bool) -> bool | None:
@@ -41,7 +54,7 @@ def truthy(value: Any) -> bool:
 
 def _num(value: Any) -> int | Fraction:
     if isinstance(value, bool) or not isinstance(value, int | Fraction):
-        raise NativeError(f"not a number: {value!r}")
+        raise NativeError(f"not a number: {shown(value)}")
     return value
 
 
@@ -135,13 +148,13 @@ def _length(x: Any) -> int:
 
 def _desig(d: Any) -> DesignatorValue:
     if not isinstance(d, DesignatorValue):
-        raise NativeError(f"not a designator: {d!r}")
+        raise NativeError(f"not a designator: {shown(d)}")
     return d
 
 
 def _prop_value(d: Any, key: Any) -> Any:
     if not isinstance(key, Keyword | Symbol):
-        raise NativeError(f"designator key must be a keyword: {key!r}")
+        raise NativeError(f"designator key must be a keyword: {shown(key)}")
     return _desig(d).get(key.name)
 
 
@@ -155,7 +168,7 @@ def _copy_designator(d: Any, key: Any = None, new: Any = None) -> Any:
     for entry in as_list(new):
         items = as_list(entry)
         if len(items) != 2 or not isinstance(items[0], Keyword | Symbol):
-            raise NativeError(f"bad property {entry!r} in :NEW-DESCRIPTION")
+            raise NativeError(f"bad property {shown(entry)} in :NEW-DESCRIPTION")
         updates.append((items[0].name, items[1]))
     names = {n for n, _ in updates}
     return DesignatorValue(old.kind, (*updates, *((n, v) for n, v in old.props if n not in names)))
@@ -164,7 +177,7 @@ def _copy_designator(d: Any, key: Any = None, new: Any = None) -> Any:
 def _field(name: str) -> Callable[[Any], Any]:
     def get(value: Any) -> Any:
         if not hasattr(value, name) or not isinstance(value, Vec3 | Quaternion):
-            raise NativeError(f"{name.upper()} of {value!r}")
+            raise NativeError(f"{name.upper()} of {shown(value)}")
         return getattr(value, name)
 
     return get
@@ -173,7 +186,7 @@ def _field(name: str) -> Callable[[Any], Any]:
 def _pose_part(name: str) -> Callable[[Any], Any]:
     def get(value: Any) -> Any:
         if not isinstance(value, Pose):
-            raise NativeError(f"not a pose: {value!r}")
+            raise NativeError(f"not a pose: {shown(value)}")
         return getattr(value, name)
 
     return get
@@ -195,7 +208,7 @@ def _pose(origin: Any, orientation: Any) -> Pose:
 
 def _pose_stamped(frame: Any, stamp: Any, origin: Any, orientation: Any) -> Pose:
     if not isinstance(frame, str):
-        raise NativeError(f"frame must be a string: {frame!r}")
+        raise NativeError(f"frame must be a string: {shown(frame)}")
     return Pose(_pose(origin, orientation).origin, orientation, frame, stamp)
 
 

@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from seecer.cpl.forms import Keyword
+from seecer.cpl.natives import shown as lisp_shown
 from seecer.cpl.values import Pose, Vec3
 from seecer.dec import ir
 from seecer.dec.domain import Domain
@@ -54,6 +55,8 @@ class Binding:
     poses: list[tuple[str, tuple[Fraction, Fraction, Fraction]]] = field(default_factory=list)
     functions: dict[str, FunctionBinding] = field(default_factory=dict)
     constants: dict[str, str] = field(default_factory=dict)
+    # Designator properties an event deliberately does not model (no lint warning).
+    ignored: dict[str, list[str]] = field(default_factory=dict)
     path: str | None = None
 
     @classmethod
@@ -74,6 +77,8 @@ class Binding:
                 b.events[name] = [str(a) for a in spec["args"]]
             if "designator" in spec:
                 b.event_names[_norm_key(str(spec["designator"]))] = name
+            if "ignore" in spec:
+                b.ignored[name] = [str(a) for a in spec["ignore"]]
         for name, coords in data.get("poses", {}).items():
             if not (isinstance(coords, list) and len(coords) == 3):
                 raise SeecerError(f"{path}: pose {name} must be [x, y, z]")
@@ -119,7 +124,7 @@ class Mapper:
                 )
             return name
         if isinstance(value, bool) or value is None:
-            raise SeecerError(f"{what}: {value!r} is not a value of sort '{sort}'")
+            raise SeecerError(f"{what}: {lisp_shown(value)} is not a value of sort '{sort}'")
         if isinstance(value, (int, Fraction)):
             if isinstance(value, Fraction) and value.denominator != 1:
                 raise SeecerError(f"{what}: {value} is not an integer of sort '{sort}'")
@@ -131,7 +136,7 @@ class Mapper:
             return self._pose(value, sort, what)
         if isinstance(value, str) and dom.in_sort(value, sort):
             return value
-        raise SeecerError(f"{what}: cannot map {value!r} to sort '{sort}'")
+        raise SeecerError(f"{what}: cannot map {lisp_shown(value)} to sort '{sort}'")
 
     def _designator_value(self, desig: dict, what: str) -> Any:
         for key in ("pose", "name", "type"):
