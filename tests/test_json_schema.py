@@ -116,3 +116,13 @@ def test_an_inconsistency_is_one_json_object(tmp_path: Path, capsys) -> None:
     data = json.loads(out)  # exactly one object: no error object after it
     jsonschema.Draft202012Validator(SCHEMA).validate(data)
     assert data["verdict"] == "inconsistent"
+
+
+def test_argument_errors_come_out_as_json(capsys) -> None:
+    code = main(["verify", "plan.lisp", "--format", "json"])
+    out, err = capsys.readouterr()
+    assert code == 2
+    data = json.loads(out)
+    jsonschema.Draft202012Validator(SCHEMA).validate(data)
+    assert data["error"]["message"] == "the following arguments are required: --env"
+    assert "usage: seecer verify" in err

@@ -8,6 +8,8 @@ internal error (reported without a traceback unless SEECER_DEBUG is set).
 from __future__ import annotations
 
 import argparse
+import contextlib
+import io
 import json
 import os
 import sys
@@ -427,10 +429,26 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 def _main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
+    words = list(sys.argv[1:] if argv is None else argv)
+    want_json = "--json" in words or any(
+        w == "--format=json" or (w == "--format" and words[i + 1 : i + 2] == ["json"])
+        for i, w in enumerate(words)
+    )
+    captured = io.StringIO()
     try:
-        args = parser.parse_args(argv)
+        with contextlib.redirect_stderr(captured) if want_json else contextlib.nullcontext():
+            args = parser.parse_args(argv)
     except SystemExit as exc:
-        return int(exc.code or 0)
+        text = captured.getvalue()
+        sys.stderr.write(text)
+        code = int(exc.code or 0)
+        if want_json and code == EXIT_BAD_INPUT:
+            from seecer.report.shared_json import error_json
+
+            last = text.strip().splitlines()[-1] if text.strip() else "error: bad arguments"
+            print(json.dumps(error_json(SeecerError(last.split("error: ", 1)[-1]))))
+        return code
+    sys.stderr.write(captured.getvalue())
     if getattr(args, "format", None) == "json":
         args.json = True
     elif getattr(args, "format", None) == "sarif" and args.json:
