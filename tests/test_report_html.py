@@ -150,3 +150,16 @@ def test_every_command_has_the_flag(command: str, capsys) -> None:
 
         build_parser().parse_args([command, "--help"])
     assert "--html FILE" in capsys.readouterr().out
+
+
+def test_decisions_say_what_was_decided() -> None:
+    from seecer.report.view import Decision
+
+    def shown(what: str) -> str:
+        return Decision(1, "p.lisp", 1, 1, what).shown
+
+    # A branch records the truth of the test on its line, named by its origin.
+    assert shown("ReturnVal at 4: true") == "test is true (depends on ReturnVal at 4)"
+    assert shown("(<= ...): false") == "test (<= ...) is false"
+    assert shown("input room: 2") == "input room = 2"
+    assert shown("ReturnVal at 3: :MIDDLE-RIGHT") == "ReturnVal at 3 = :MIDDLE-RIGHT"

@@ -122,6 +122,24 @@ class Decision:
     source: str = ""
     anchor: str = ""  # the id of its plan line in the report ("" if not shown)
 
+    @property
+    def shown(self) -> str:
+        """The decision as the report shows it beside its line.
+
+        A branch's decision is recorded as `<origin>: true|false`, where the
+        value is the truth of the test written on that line and the origin the
+        symbolic value it depends on (`ReturnVal at 4: true` beside `(unless (eq
+        place :nowhere) ...)` means the test `(eq place :nowhere)` is true); a
+        choice is `<origin>: <value taken>`."""
+        origin, sep, value = self.what.rpartition(": ")
+        if not sep:
+            return self.what
+        if value in ("true", "false"):
+            if origin.startswith("("):
+                return f"test {origin} is {value}"
+            return f"test is {value} (depends on {origin})"
+        return f"{origin} = {value}"
+
 
 @dataclass
 class SourceLine:
