@@ -163,3 +163,11 @@ def test_decisions_say_what_was_decided() -> None:
     assert shown("(<= ...): false") == "test (<= ...) is false"
     assert shown("input room: 2") == "input room = 2"
     assert shown("ReturnVal at 3: :MIDDLE-RIGHT") == "ReturnVal at 3 = :MIDDLE-RIGHT"
+
+
+def test_sequence_report_shows_every_formula(tmp_path: Path) -> None:
+    code, text = run_html(tmp_path, "sequence", str(VAC / "vacuum.e"), "Left", "Clean", "Right")
+    assert code == 1
+    # The formulas come from the environment, also for a property with no counterexample.
+    assert "[room] !HoldsAt(Dirty(room),End)" in text
+    assert "HoldsAt(RobotInRoom(room),time) -&gt; HoldsAt(Dirty(room),time)" in text

@@ -164,7 +164,7 @@ def verify_sequence(
 
     dom, _ = _domain(env, include_dirs)
     result = _verify(dom, list(actions), only=only, solver=solver, timeout=timeout)
-    return SequenceReport(from_sequence(result), result)
+    return SequenceReport(from_sequence(result, domain=dom), result)
 
 
 def verify_plan(
@@ -181,6 +181,7 @@ def verify_plan(
     max_depth: int | None = None,
     timeout: float | None = None,
     backend: str = "pysat",
+    solver: str = "cadical153",
     jobs: int = 1,
     merge: bool = True,
     include_dirs: Sequence[PathLike] = (),
@@ -207,7 +208,8 @@ def verify_plan(
     ):
         if value is not None:
             setattr(options, name, value)
-    options.timeout, options.backend, options.jobs, options.merge = timeout, backend, jobs, merge
+    options.timeout, options.backend, options.solver = timeout, backend, solver
+    options.jobs, options.merge = jobs, merge
     if binding is None and env_path:
         beside = Path(env_path).resolve().parent / "binding.toml"
         binding = beside if beside.exists() else None

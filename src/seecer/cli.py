@@ -72,7 +72,7 @@ def _sequence(args: argparse.Namespace) -> int:
     for note in result.warnings:
         print(note, file=sys.stderr)
     code = result.verdict.exit_code
-    if _reports(args, lambda: _views().from_sequence(result, lines), code):
+    if _reports(args, lambda: _views().from_sequence(result, lines, dom), code):
         pass
     elif args.json:
         print(json.dumps(sequence_json(result), indent=2))

@@ -415,7 +415,7 @@ def path_tree(exploration: Any, limit: int = 400) -> tuple[TreeNode, str]:
         for d in r.decisions:
             span = d.span
             loc = "" if span is None else f"{span.file}:{span.line}:{span.column}"
-            node = node.child(f"{d.label}: {d.text}", loc)
+            node = node.child(Decision(0, "", 0, 0, f"{d.label}: {d.text}").shown, loc)
             node.paths += 1
             node.ends[end] = node.ends.get(end, 0) + 1
     return root, note
@@ -460,8 +460,10 @@ def from_plan(result: Any, plan_path: str | None = None, env_path: str | None = 
 # ------------------------------------------------------------------ sequence
 
 
-def sequence_properties(result: Any) -> list[PropertyRow]:
-    sentences = {}
+def sequence_properties(result: Any, domain: Any = None) -> list[PropertyRow]:
+    """The properties of a sequence result; their formulas come from the
+    counterexamples, or from `domain` (the checked environment) when given."""
+    sentences = {p.name: p for p in getattr(domain, "properties", [])}
     for c in result.counterexamples:
         for v in c.violations:
             if v.sentence is not None:
@@ -480,12 +482,12 @@ def sequence_properties(result: Any) -> list[PropertyRow]:
 
 
 def from_sequence(
-    result: Any, action_lines: dict[int, tuple[str, int]] | None = None
+    result: Any, action_lines: dict[int, tuple[str, int]] | None = None, domain: Any = None
 ) -> ReportView:
     """The view of a `SequenceResult` (`seecer sequence`); `action_lines` says
     where (file, line) the action of each timepoint is written, when it was read
-    from an `--actions` file."""
-    props = sequence_properties(result)
+    from an `--actions` file; `domain` gives every property's formula."""
+    props = sequence_properties(result, domain)
     failing = [p.name for p in props if p.status == "fails"]
     label = result.verdict.label
     if label == "safe":
