@@ -3,9 +3,9 @@
 
 from __future__ import annotations
 
+import importlib.util
 import json
 import re
-import sys
 import warnings
 from pathlib import Path
 
@@ -128,11 +128,10 @@ def test_readme_api_examples_run(monkeypatch, capsys) -> None:
 
 def test_pdoc_reference_builds(tmp_path: Path) -> None:
     pytest.importorskip("pdoc", reason="pdoc not installed (pip install -e '.[test]')")
-    sys.path.insert(0, str(ROOT / "docs"))
-    try:
-        import build_api
-    finally:
-        sys.path.remove(str(ROOT / "docs"))
+    spec = importlib.util.spec_from_file_location("build_api", ROOT / "docs" / "build_api.py")
+    assert spec is not None and spec.loader is not None
+    build_api = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(build_api)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", UserWarning)  # pdoc on annotations it cannot resolve
         index = build_api.build(tmp_path)

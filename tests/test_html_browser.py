@@ -10,8 +10,8 @@ playwright`; Playwright's own browser download is not used).
 
 from __future__ import annotations
 
+import importlib.util
 import struct
-import sys
 import zlib
 from pathlib import Path
 
@@ -20,9 +20,18 @@ import pytest
 from seecer.cli import main
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "docs"))
 
-from report_screenshot import chromium_path  # noqa: E402
+
+def chromium_path() -> str | None:
+    """The browser docs/report_screenshot.py uses (one place says where it is)."""
+    spec = importlib.util.spec_from_file_location(
+        "report_screenshot", ROOT / "docs" / "report_screenshot.py"
+    )
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module.chromium_path()
+
 
 CASES = {
     "vacuum": (
