@@ -73,8 +73,20 @@ def test_connective_precedence() -> None:
     )
 
 
-def test_implication_is_right_associative() -> None:
-    assert f("A -> B -> C") == B("->", A("A"), B("->", A("B"), A("C")))
+def test_implication_and_iff_share_a_level_left_associative() -> None:
+    # As the DEC reasoner's yacc grammar: ('left', 'IMPLIES', 'EQUIV').
+    assert f("A -> B -> C") == B("->", B("->", A("A"), A("B")), A("C"))
+    assert f("A <-> B -> C") == B("->", B("<->", A("A"), A("B")), A("C"))
+    assert f("A -> B <-> C") == B("<->", B("->", A("A"), A("B")), A("C"))
+    assert f("A -> (B -> C)") == B("->", A("A"), B("->", A("B"), A("C")))
+
+
+def test_unparenthesised_chain_is_marked() -> None:
+    chain = f("A -> B <-> C")
+    assert isinstance(chain, Binary) and chain.chain
+    assert not f("(A -> B) <-> C").chain
+    assert not f("A -> (B <-> C)").chain
+    assert not f("A & B -> C").chain
 
 
 def test_and_or_left_associative() -> None:

@@ -116,6 +116,8 @@ class Domain:
                 dom._declare(stmt)
         dom._check_sort_graph()
         check_sentences(dom, formulas)
+        for stmt in formulas:
+            dom.warnings.extend(_chain_warnings(stmt.formula))
         return dom
 
     def _declare(self, stmt: st.Statement) -> None:
@@ -357,3 +359,29 @@ class Domain:
 
     def option_on(self, name: str) -> bool:
         return self.options.get(name, "off").lower() in ("on", "true", "1", "yes")
+
+
+def _chain_warnings(f: st.Formula) -> list[str]:
+    """A warning for each unparenthesised chain of `->`/`<->` in a formula.
+
+    The DEC reasoner's grammar reads `A -> B -> C` as `(A -> B) -> C` (one
+    precedence level, left-associative), which surprises readers who expect the
+    right-associative reading of logic textbooks.
+    """
+    out: list[str] = []
+    stack: list[object] = [f]
+    while stack:
+        g = stack.pop()
+        if isinstance(g, st.Binary):
+            if g.chain:
+                out.append(
+                    f"{g.span}: warning: `{g.left.op} ... {g.op}` chain read left to right, "
+                    f"as `(... {g.left.op} ...) {g.op} ...` (the DEC reasoner's grammar); "
+                    "add parentheses to say which you mean"
+                )
+            stack.extend((g.left, g.right))
+        elif isinstance(g, st.Not):
+            stack.append(g.operand)
+        elif isinstance(g, st.Quant):
+            stack.append(g.body)
+    return out

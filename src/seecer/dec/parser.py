@@ -254,6 +254,7 @@ class _Offset:
         return self.span(tok.line or 1, tok.column or 1)
 
 
+_IMPLICATIONS = ("->", "<->")
 _OPERATORS = frozenset(("IFF", "IMPLIES", "OR", "AND", "CMPOP", "ADDOP", "MINUS", "MULOP"))
 _CLOSERS = {"RPAR": "')'", "RSQB": "']'", "RBRACE": "'}'", "COMMA": "','", "LPAR": "'('"}
 
@@ -315,11 +316,19 @@ class _Build(Transformer):
     def __init__(self, pos: _Offset) -> None:
         super().__init__(visit_tokens=False)
         self.pos = pos
+        # Nodes written in parentheses (by identity), so that `(A -> B) -> C` is no chain.
+        self.parenthesised: set[int] = set()
 
     def binary(self, items: list) -> Binary:
         left, op, right = items
         left_f = _as_formula(left)
-        return Binary(str(op), left_f, _as_formula(right), left_f.span)
+        chain = (
+            str(op) in _IMPLICATIONS
+            and isinstance(left_f, Binary)
+            and left_f.op in _IMPLICATIONS
+            and id(left_f) not in self.parenthesised
+        )
+        return Binary(str(op), left_f, _as_formula(right), left_f.span, chain=chain)
 
     def not_(self, items: list) -> Not:
         return Not(_as_formula(items[1]), self.pos.of(items[0]))
@@ -371,6 +380,7 @@ class _Build(Transformer):
         return Int(int(items[0]), self.pos.of(items[0]))
 
     def paren(self, items: list) -> object:
+        self.parenthesised.add(id(items[1]))
         return items[1]
 
     def __default__(self, data: str, children: list, meta: object) -> object:

@@ -113,12 +113,17 @@ class Not:
 
 @dataclass(frozen=True)
 class Binary:
-    """A binary connective: op is one of & | -> <->."""
+    """A binary connective: op is one of & | -> <->.
+
+    `chain`: an `->`/`<->` whose left operand is an unparenthesised `->`/`<->`
+    (`A -> B -> C`, read `(A -> B) -> C` as the DEC reasoner's grammar reads it).
+    """
 
     op: str
     left: Formula
     right: Formula
     span: Span = field(default=NO_SPAN, compare=False)
+    chain: bool = field(default=False, compare=False)
 
 
 @dataclass(frozen=True)
