@@ -586,9 +586,10 @@ def test_constant_named_like_a_symbol(tmp_path, capsys):
     assert_located(err, path, BODY, 7, "'Awake' is already declared as a symbol")
 
 
-def test_mutex_of_a_predicate(tmp_path, capsys):
-    path, err = bad(tmp_path, capsys, "mutex Tall\n")
-    assert_located(err, path, BODY, 1, "'Tall' is not a fluent or event")
+def test_mutex_of_a_function(tmp_path, capsys):
+    # Fluents, events and predicates may be mutex (as in the DEC reasoner); a function not.
+    path, err = bad(tmp_path, capsys, "mutex Tall, Height\n")
+    assert_located(err, path, BODY, 1, "'Height' is not a fluent, event or predicate")
 
 
 def test_negative_models_option(tmp_path, capsys):

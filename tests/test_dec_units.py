@@ -529,10 +529,13 @@ def test_other_label_is_not_in_the_completion():
     assert run(domain_of(text), 0).count == 0
 
 
-def test_unlabelled_completion_of_undefined_predicate_is_a_no_op():
+def test_unlabelled_completion_of_undefined_predicate_makes_it_false():
     r = run(domain_of(EVENTS + "completion Happens\n"), 0)
-    # Nothing defines Happens: the events stay free (E1 at 0 and at 1: 4 models).
-    assert r.count == 4
+    # No clause has a Happens atom positive: every one is false (EEncodeCompletion's
+    # `!p`), exactly as for a labelled completion.
+    assert r.count == 1
+    m = r.models[0]
+    assert not any(happens(m, e, t) for e in ("E1", "E2") for t in range(3))
 
 
 def test_labelled_completion_without_definitions_makes_all_false():

@@ -15,10 +15,13 @@ from __future__ import annotations
 import itertools
 import time as _time
 from dataclasses import dataclass, field
+from pathlib import Path
 
 from seecer.dec import ir
 from seecer.dec.cnf import GF, CnfBuilder, mk_and, mk_or, neg
+from seecer.dec.completion import ClauseDef, Status, clause_defs, normalize_head, status
 from seecer.dec.domain import Domain, Sentence
+from seecer.dec.exclusion import exclusion_sentences
 from seecer.dec.ground import EFFECT_PREDICATES, AtomPool, Definition, Grounder
 from seecer.errors import DecSemanticError
 
@@ -48,10 +51,8 @@ class Encoding:
     def shown_vars(self) -> list[int]:
         """The model projection: atoms occurring in some clause, and the whole state.
 
-        Every HoldsAt and ReleasedAt of every inertial fluent at every timepoint is
-        part of a model even when no clause mentions it (it is then free), as in the
-        DEC reasoner; a noninertial fluent or an event occurrence that no clause
-        mentions is not (the DEC reasoner lists it as false).
+        The state atoms (`state_keys`) are part of a model even when no clause
+        mentions them (they are then free), as in the DEC reasoner.
         """
         used: set[int] = set()
         for c in self.cnf.clauses:
@@ -59,22 +60,42 @@ class Encoding:
                 used.add(abs(lit))
         if "HoldsAt" in self.domain.symbols and "Happens" in self.domain.symbols:
             g = self.grounder
-            fixed = g.fixed
-            var = self.pool.var
-            for f in self.domain.domain("fluent"):
-                if f[0] in self.domain.noninertial:
-                    continue
-                for t in range(g.tmin, g.tmax + 1):
-                    for pred in ("HoldsAt", "ReleasedAt"):
-                        key = (pred, (f, t))
-                        if key not in fixed:
-                            used.add(var(key))
+            for key in state_keys(self.domain, g.fixed, g.tmin, g.tmax):
+                used.add(self.pool.var(key))
         keys = self.pool.keys
         return sorted(v for v in used if keys[v] is not None)
 
     def origin_of(self, clause_index: int) -> Sentence | None:
         o = self.cnf.origins[clause_index]
         return self.origins_text[o] if o >= 0 else None
+
+
+def encoding3(dom: Domain) -> bool:
+    """Does the domain ask for the DEC reasoner's encoding 3 (`option encoding 3`)?"""
+    return dom.options.get("encoding", "2").strip() == "3"
+
+
+def state_keys(dom: Domain, fixed: dict, tmin: int, tmax: int):
+    """The HoldsAt/ReleasedAt atoms counted in every model, whether or not a clause
+    mentions them.
+
+    Encoding 2 (the default): HoldsAt and ReleasedAt of every inertial fluent at
+    every timepoint (the frame axioms mention them all); a noninertial fluent's
+    HoldsAt only where a clause mentions it. Encoding 3 (DEC.e's axioms, which
+    mention every fluent at every timepoint): also HoldsAt of every noninertial
+    fluent at every timepoint. Atoms fixed while grounding are left out (their
+    value is known).
+    """
+    every = encoding3(dom)
+    for f in dom.domain("fluent"):
+        inertial = f[0] not in dom.noninertial
+        if not (inertial or every):
+            continue
+        for t in range(tmin, tmax + 1):
+            for pred in ("HoldsAt", "ReleasedAt") if inertial else ("HoldsAt",):
+                key = (pred, (f, t))
+                if key not in fixed:
+                    yield key
 
 
 def _definitional(f: ir.Formula) -> tuple[list[tuple[str, str]], ir.Formula, list[ir.FAtom]]:
@@ -90,31 +111,11 @@ def _definitional(f: ir.Formula) -> tuple[list[tuple[str, str]], ir.Formula, lis
     return variables, cond, []
 
 
-def _clausal_heads(f: ir.Formula, pred: str) -> list[tuple[list, ir.FAtom, ir.Formula]]:
-    """Definitions of `pred` read off a clause-like sentence.
-
-    The sentence (under its universal quantifiers) is split into disjuncts; each
-    positive `pred` atom among them is a head whose body is the conjunction of
-    the negations of the other disjuncts: `A -> P(x)` defines P(x) by A, and
-    `A -> P(x) | P(y)` defines P(x) by `A & !P(y)` (and symmetrically), as the
-    DEC reasoner's completion does. As the DEC reasoner does too, a universally
-    quantified atom with no condition (`[t] P(C,t).`) is a constraint only.
-    """
-    from seecer.dec.ground import _disjuncts
-
-    variables, body = ir.strip_forall(f)
-    if isinstance(body, ir.FAtom) and variables:
-        return []
-    parts = _disjuncts(body, True)
-    out = []
-    for i, (g, pol) in enumerate(parts):
-        if pol and isinstance(g, ir.FAtom) and g.pred == pred:
-            rest = [ir.FNot(h) if p else h for j, (h, p) in enumerate(parts) if j != i]
-            cond: ir.Formula = (
-                ir.FAnd(tuple(rest)) if len(rest) > 1 else (rest[0] if rest else ir.FBool(True))
-            )
-            out.append((variables, g, cond))
-    return out
+def _ec_axiom(s: Sentence) -> bool:
+    """A sentence of foundations/DEC.e or foundations/ECCausal.e: an EC axiom, which
+    no completion reads (the DEC reasoner encodes these after the completions)."""
+    path = Path(s.span.file)
+    return path.parent.name == "foundations" and path.name in ("DEC.e", "ECCausal.e")
 
 
 def _mentions(f: ir.Formula, preds: set[str]) -> bool:
@@ -156,8 +157,6 @@ class Encoder:
             self._ground_sentence(s)
         for layer in range(g.tmin + 1, g.tmax + 1):
             self.dec_axioms_layer(layer)
-        for layer in range(g.tmin, g.tmax + 1):
-            self.mutex_xor_layer(layer)
         return self.encoding(_time.perf_counter() - start)
 
     def encoding(self, seconds: float = 0.0) -> Encoding:
@@ -168,16 +167,23 @@ class Encoder:
     # ------------------------------------------------------------ sentences
 
     def classify(self) -> list[Sentence]:
-        """Register effect axioms and completion definitions; keep the constraints."""
+        """Register effect axioms and completion clauses; keep the constraints.
+
+        Every sentence except an effect axiom is a constraint, and takes part in
+        the completions that read it (see `seecer.dec.completion`); so do the
+        sentences generated for `mutex` and `xor`.
+        """
         completions: dict[str, set[str | None]] = {}
         for c in self.dom.completions:
             if c.pred not in self.dom.symbols or self.dom.symbols[c.pred].kind != "predicate":
                 raise DecSemanticError(f"completion of undeclared predicate '{c.pred}'", c.span)
             completions.setdefault(c.pred, set()).add(c.label)
         self.g.completed = set(completions)
+        self.completion_labels = completions
+        self.clause_defs = {pred: [] for pred in completions}
         constraints: list[Sentence] = []
         index = 0
-        for s in self.dom.sentences:
+        for s in list(self.dom.sentences) + exclusion_sentences(self.dom):
             variables, cond, heads = _definitional(s.formula)
             effect_heads = [h for h in heads if h.pred in EFFECT_PREDICATES]
             if effect_heads:
@@ -186,7 +192,11 @@ class Encoder:
                         "an effect axiom's consequent may contain only effect atoms", s.span
                     )
                 for h in effect_heads:
-                    self.g.add_definition(Definition(h.pred, h.args, cond, tuple(variables), index))
+                    args, conds, fresh = normalize_head(h.args)
+                    body = ir.FAnd((cond, *conds)) if conds else cond
+                    self.g.add_definition(
+                        Definition(h.pred, args, body, tuple(variables) + fresh, index)
+                    )
                     index += 1
                 continue
             if _mentions_positively_effect(s.formula):
@@ -196,17 +206,14 @@ class Encoder:
                     "or negatively",
                     s.span,
                 )
-            for pred, labels in completions.items():
-                if None not in labels and s.label not in labels:
-                    continue
-                for hvars, h, hcond in _clausal_heads(s.formula, pred):
-                    self.g.add_definition(Definition(pred, h.args, hcond, tuple(hvars), index))
-                    index += 1
+            for pred in completions if not _ec_axiom(s) else ():
+                found = clause_defs(s.formula, pred, s.label, index, s.span)
+                self.clause_defs[pred].extend(found)
+                index += len(found)
             constraints.append(s)
         self.constraints = constraints
         for pred in self.g.completed:
-            if self._completion_applies(pred):
-                self.g.completed_candidates[pred] = []
+            self.g.completed_candidates[pred] = []
         return constraints
 
     def register(self, s: Sentence) -> int:
@@ -221,14 +228,6 @@ class Encoder:
         self.cnf.origin = BUILTIN_ORIGIN
 
     # ------------------------------------------------------------ completion
-
-    def _completion_applies(self, pred: str) -> bool:
-        # Like the DEC reasoner: an unlabelled `completion P` when no sentence defines
-        # P is a no-op (a labelled one makes P false everywhere).
-        return bool(self.g.definitions.get(pred)) or not self._unlabelled_only(pred)
-
-    def _unlabelled_only(self, pred: str) -> bool:
-        return all(c.label is None for c in self.dom.completions if c.pred == pred)
 
     def atoms_at_layer(self, pred: str, layer: int):
         """The ground atoms of pred whose latest timepoint is `layer` (Happens: t+1)."""
@@ -253,28 +252,72 @@ class Encoder:
                 yield args
 
     def complete_layer(self, layer: int) -> None:
-        """P(x) -> OR(definitions of P matching x), for the atoms of one layer."""
+        """The completion of every completed predicate, for the atoms of one layer.
+
+        Per atom p and completion statement: p false when no clause read by the
+        statement has p positive, else p -> OR(bodies) when some clause is not
+        the unit clause [p] (see `seecer.dec.completion`). An atom that a unit
+        clause asserts is fixed true; one whose completion is false is fixed
+        false. An atom fixed after its variable was made gets a unit clause.
+        """
         g = self.g
         self.cnf.origin = BUILTIN_ORIGIN
         for pred in sorted(g.completed):
-            if pred not in g.completed_candidates:
-                continue
             candidates = g.completed_candidates[pred]
+            groups = self._completion_groups(pred)
             for args in self.atoms_at_layer(pred, layer):
                 key = (pred, args)
                 if pred == "Happens" and args[1] >= g.tmax:
                     # Happens at the last timepoint is ruled out (listed as false).
-                    g.fixed[key] = False
+                    self._fix(key, False)
                     continue
-                body = g.defined_value(pred, args)
+                unit, body = self._complete_atom(groups, args)
                 if body is False:
-                    g.fixed[key] = False
+                    self._fix(key, False)
                     continue
                 candidates.append(args)
-                if body is True:
-                    g.fixed[key] = True
+                if unit:
+                    self._fix(key, True)
+                    if body is not True:
+                        self.cnf.add(body)
                     continue
-                self.cnf.add(mk_or([-self.pool.var(key), body]))
+                if body is not True:
+                    self.cnf.add(mk_or([-self.pool.var(key), body]))
+
+    def _completion_groups(self, pred: str) -> list[list[ClauseDef]]:
+        """The clauses each completion statement of pred reads (one list per label)."""
+        defs = self.clause_defs[pred]
+        out = []
+        for label in sorted(self.completion_labels[pred], key=lambda x: (x is not None, x or "")):
+            out.append(defs if label is None else [d for d in defs if d.label == label])
+        return out
+
+    def _complete_atom(self, groups: list[list[ClauseDef]], args: tuple) -> tuple[bool, GF]:
+        """(a unit clause asserts the atom, the conjunction of its completions' bodies)."""
+        unit = False
+        bodies: list[GF] = []
+        for defs in groups:
+            st = self._status(defs, args)
+            unit = unit or st.unit
+            if not st.unit and not st.nonunit:
+                return unit, False
+            if st.nonunit:
+                bodies.append(st.body)
+        return unit, mk_and(bodies)
+
+    def _status(self, defs: list[ClauseDef], args: tuple) -> Status:
+        """The Status of one atom under one statement's clauses (cached per atom)."""
+        if not defs:
+            return Status()
+        key = ("completion", defs[0].pred, tuple(d.index for d in defs), args)
+        return self.g._tracked(self.g._def_cache, key, lambda: status(self.g, defs, args))
+
+    def _fix(self, key: tuple, value: bool) -> None:
+        """Fix an atom's value; if it already has a variable, assert it too."""
+        self.g.fixed[key] = value
+        v = self.pool.ids.get(key)
+        if v is not None:
+            self.cnf.add(v if value else -v)
 
     # ------------------------------------------------------------ DEC axioms
 
@@ -353,44 +396,6 @@ class Encoder:
         parts = ante.kids if (not isinstance(ante, (bool, int)) and ante.op == "or") else (ante,)
         for p in parts:
             self.cnf.add(mk_or([neg(p), cons]))
-
-    # ------------------------------------------------------------ mutex / xor
-
-    def mutex_xor_layer(self, layer: int) -> None:
-        """mutex/xor of fluents at `layer` and of events at `layer-1`."""
-        dom = self.dom
-        g = self.g
-        self.cnf.origin = BUILTIN_ORIGIN
-        for decl, exactly_one in [(d, False) for d in dom.mutex] + [(d, True) for d in dom.xor]:
-            syms = []
-            for name in decl.symbols:
-                sym = dom.symbols.get(name)
-                if sym is None or sym.kind != "ctor" or sym.sort not in ("fluent", "event"):
-                    raise DecSemanticError(f"'{name}' is not a fluent or event", decl.span)
-                syms.append(sym)
-            sorts = {s.arg_sorts for s in syms}
-            if len(sorts) != 1:
-                raise DecSemanticError(
-                    f"{decl.kind} symbols must take the same argument sorts", decl.span
-                )
-            pred = "HoldsAt" if syms[0].sort == "fluent" else "Happens"
-            t = layer if pred == "HoldsAt" else layer - 1
-            if t < g.tmin:
-                continue
-            domains = [dom.domain(s) for s in syms[0].arg_sorts]
-            for args in itertools.product(*domains):
-                lits = [self._atom_lit(pred, ((s.name, *args), t)) for s in syms]
-                for a, b in itertools.combinations(lits, 2):
-                    self.cnf.add(mk_or([neg(a), neg(b)]))
-                if exactly_one:
-                    self.cnf.add(mk_or(lits))
-
-    def _atom_lit(self, pred: str, args: tuple) -> GF:
-        key = (pred, args)
-        known = self.g.fixed.get(key)
-        if known is not None:
-            return known
-        return self.pool.var(key)
 
 
 def _mentions_positively_effect(f: ir.Formula, pol: bool = True) -> bool:

@@ -489,11 +489,13 @@ class Grounder:
                 if t > self.max_time:
                     self.max_time = t
             key = (pred, args)
+            # A fixed value first: an atom fixed after its variable was made (its
+            # completion found false late) is still the constant, not a free variable.
+            known = fixed.get(key)
+            if known is not None:
+                return known == pol
             v = ids.get(key)
             if v is None:
-                known = fixed.get(key)
-                if known is not None:
-                    return known == pol
                 v = pool.var(key)
             return v if pol else -v
 

@@ -29,7 +29,7 @@ from seecer.dec import ir
 from seecer.dec.backends import PySatBackend, Z3Backend, make_backend
 from seecer.dec.cnf import GF, mk_or, neg
 from seecer.dec.domain import Domain, Sentence
-from seecer.dec.encode import BUILTIN_ORIGIN, Encoder, Encoding
+from seecer.dec.encode import BUILTIN_ORIGIN, Encoder, Encoding, state_keys
 from seecer.dec.instantiate import Out
 from seecer.dec.model import DecModel
 from seecer.dec.solve import decode
@@ -275,7 +275,6 @@ class Session:
         cnf.origin = BUILTIN_ORIGIN
         if layer > self.tmin and enc.has_ec:
             enc.dec_axioms_layer(layer)
-        enc.mutex_xor_layer(layer)
         cnf.guard = []
         cnf.group = None
         self.built = layer
@@ -563,15 +562,8 @@ class Session:
                     if keys[v] is not None:
                         used.add(v)
         if self.enc.has_ec:
-            fixed = self.g.fixed
-            for f in self.dom.domain("fluent"):
-                if f[0] in self.dom.noninertial:
-                    continue
-                for t in range(self.tmin, self.horizon + 1):
-                    for pred in ("HoldsAt", "ReleasedAt"):
-                        key = (pred, (f, t))
-                        if key not in fixed:
-                            used.add(self.pool.var(key))
+            for key in state_keys(self.dom, self.g.fixed, self.tmin, self.horizon):
+                used.add(self.pool.var(key))
         self._flush()
         return sorted(used)
 
