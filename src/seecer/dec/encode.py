@@ -251,7 +251,7 @@ class Encoder:
             if max(args[i] for i in tpos) + shift == layer:
                 yield args
 
-    def complete_layer(self, layer: int) -> None:
+    def complete_layer(self, layer: int, deferred: list[tuple] | None = None) -> None:
         """The completion of every completed predicate, for the atoms of one layer.
 
         Per atom p and completion statement: p false when no clause read by the
@@ -259,19 +259,26 @@ class Encoder:
         the unit clause [p] (see `seecer.dec.completion`). An atom that a unit
         clause asserts is fixed true; one whose completion is false is fixed
         false. An atom fixed after its variable was made gets a unit clause.
+
+        `deferred` (incremental grounding): an atom whose completion met a part
+        past the current horizon is not final; it is appended there, never
+        fixed, and its completion is left to the caller (`complete_atom`).
         """
         g = self.g
         self.cnf.origin = BUILTIN_ORIGIN
         for pred in sorted(g.completed):
             candidates = g.completed_candidates[pred]
-            groups = self._completion_groups(pred)
             for args in self.atoms_at_layer(pred, layer):
                 key = (pred, args)
                 if pred == "Happens" and args[1] >= g.tmax:
                     # Happens at the last timepoint is ruled out (listed as false).
                     self._fix(key, False)
                     continue
-                unit, body = self._complete_atom(groups, args)
+                unit, body, truncated = self.complete_atom(key)
+                if truncated and deferred is not None:
+                    candidates.append(args)
+                    deferred.append(key)
+                    continue
                 if body is False:
                     self._fix(key, False)
                     continue
@@ -281,8 +288,26 @@ class Encoder:
                     if body is not True:
                         self.cnf.add(body)
                     continue
-                if body is not True:
-                    self.cnf.add(mk_or([-self.pool.var(key), body]))
+                self.constrain(key, False, body)
+
+    def complete_atom(self, key: tuple) -> tuple[bool, GF, bool]:
+        """(a unit clause asserts the atom, the conjunction of its completions' bodies,
+        whether a part past the horizon was dropped while computing them)."""
+        g = self.g
+        outer = g.truncated
+        g.truncated = False
+        unit, body = self._complete_atom(self._completion_groups(key[0]), key[1])
+        truncated = g.truncated
+        g.truncated = outer or truncated
+        return unit, body, truncated
+
+    def constrain(self, key: tuple, unit: bool, body: GF) -> None:
+        """The clauses of an atom's completion, over its variable (never fixed)."""
+        v = self.pool.var(key)
+        if unit:
+            self.cnf.add(v)
+        if body is not True:
+            self.cnf.add(mk_or([-v, body]))
 
     def _completion_groups(self, pred: str) -> list[list[ClauseDef]]:
         """The clauses each completion statement of pred reads (one list per label)."""

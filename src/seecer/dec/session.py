@@ -195,6 +195,8 @@ class Session:
         # past the horizon when the last layer was built (so are not final yet).
         self._dirty: dict[int, set] = {}
         self._loops: dict[int, object] = {}
+        # Completed atoms whose completion is not final yet (see _complete_pending).
+        self._pending: list[tuple] = []
         if self.rebuild:
             self._rebuild(tmin)
             if horizon is not None:
@@ -263,7 +265,8 @@ class Session:
         cnf.group = ("layer", layer)
         if self.enc.has_ec:
             enc.fix_releases_at(layer)
-        enc.complete_layer(layer)
+        enc.complete_layer(layer, self._pending)
+        self._complete_pending(layer)
         if layer == self.tmin and enc.has_ec:
             enc.releases_at_start()
         for s, origin, mode, window in self._plans:
@@ -281,6 +284,28 @@ class Session:
         self.stats.layers_built += 1
         self._flush()
         self.stats.ground_seconds += _time.perf_counter() - start
+
+    def _complete_pending(self, layer: int) -> None:
+        """Complete the atoms whose completion met a part past the horizon.
+
+        At horizon `layer` such an atom gets the completion the one-shot grounding
+        of that horizon would give it, under the horizon's literal; once nothing
+        of it lies past the horizon, its final completion goes under the layer's
+        literal and it leaves the pending list.
+        """
+        cnf = self.cnf
+        still: list[tuple] = []
+        for key in self._pending:
+            unit, body, truncated = self.enc.complete_atom(key)
+            if truncated:
+                still.append(key)
+                self._horizon_specific.add(layer)
+                cnf.guard, cnf.group = [-self._horizon_lit(layer)], ("horizon", layer)
+                self.enc.constrain(key, unit, body)
+                cnf.guard, cnf.group = [-self._layer_lit(layer)], ("layer", layer)
+            else:
+                self.enc.constrain(key, unit, body)
+        self._pending = still
 
     def _ground_layered(self, f: ir.Formula, layer: int, window, origin: int) -> None:
         """Add the instances of a layered sentence that become final at `layer`.
