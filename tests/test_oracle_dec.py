@@ -1,201 +1,292 @@
 """Independent oracle for the DEC reasoner: brute-force model counts on tiny random domains.
 
-Hypothesis draws a small domain (0-ary fluents and events, a short horizon, effect
-axioms with conditions, releases, observations, a narrative, state constraints
-with `time+1`). The oracle enumerates every interpretation of HoldsAt and
-ReleasedAt (Happens is fixed by `completion Happens`) and keeps those that satisfy
-the sentences, evaluated directly on the parsed, un-ground syntax tree, and the
-DEC axioms DEC5-DEC11 written out here with Initiates/Terminates/Releases read
-from the effect axioms (their completion). seecer's count must be the same.
+Hypothesis draws a small domain as data (`Spec`): 0-ary fluents (some
+noninertial under `option encoding 3`) and events, a short horizon, effect
+axioms with conditions, releases, observations, a narrative of `Happens` facts
+(unit clauses), triggers `cond -> Happens(E,t) [& Happens(D,t)]`, an `xor` of
+events, state constraints with `time+1`, and unparenthesised chains of `->` and
+`<->`. `render` writes it as a `.e` file for seecer; the oracle never reads that
+text back. It grounds the sentences itself, puts every instance in CNF, and
+completes Happens exactly as the DEC reasoner's `EEncodeCompletion` does (per
+ground clause with the atom positive: the negation of the other literals, no
+body for a unit clause, false when no clause has the atom). Then it enumerates
+every interpretation of HoldsAt, ReleasedAt (inertial fluents) and Happens
+(before the last timepoint) and keeps those satisfying the sentences, the
+completion, `!ReleasedAt(f,0)` (inertial) and the DEC axioms DEC5-DEC11 written
+out here. Every atom enumerated is one the DEC reasoner counts: the state of
+inertial fluents (and, under encoding 3, of every fluent) at every timepoint,
+and every Happens atom. A chain `a -> b <-> c` is evaluated as `(a -> b) <-> c`,
+the DEC reasoner's grammar.
 """
 
 from __future__ import annotations
 
 import itertools
+from dataclasses import dataclass, field
 
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from seecer.dec import syntax as sx
 from seecer.dec.domain import Domain
 from seecer.dec.loader import FOUNDATIONS_DIR
 from seecer.dec.parser import parse_file, parse_text
 from seecer.dec.reasoner import run
 
+# A ground-able formula: ("H", fluent, positive, offset) is [!]HoldsAt(fluent, time+offset);
+# ("E", event, positive, offset) is [!]Happens(event, time+offset); ("and"|"or"|"imp"|"iff", a, b).
+Form = tuple
+
+
+@dataclass
+class Spec:
+    fluents: list[str]
+    events: list[str]
+    tmax: int
+    encoding3: bool = False
+    noninertial: list[str] = field(default_factory=list)
+    effects: list[tuple[str, str, str, tuple | None]] = field(default_factory=list)
+    observations: list[tuple[str, bool, int]] = field(default_factory=list)
+    facts: list[tuple[str, int]] = field(default_factory=list)
+    # [time] sentences (the grounder drops instances out of range)
+    sentences: list[Form] = field(default_factory=list)
+    xor: tuple[str, ...] = ()
+
+
+def lit_text(f: Form) -> str:
+    kind, name, pos, off = f
+    t = "time" if off == 0 else f"time+{off}"
+    atom = f"HoldsAt({name}(),{t})" if kind == "H" else f"Happens({name}(),{t})"
+    return atom if pos else "!" + atom
+
+
+def form_text(f: Form) -> str:
+    """Render a formula; chains of imp/iff are rendered left-nested and unparenthesised."""
+    if f[0] in ("H", "E"):
+        return lit_text(f)
+    op, a, b = f
+    sym = {"and": "&", "or": "|", "imp": "->", "iff": "<->"}[op]
+    if op in ("imp", "iff"):
+        left = form_text(a) if a[0] in ("H", "E", "imp", "iff") else f"({form_text(a)})"
+        right = form_text(b) if b[0] in ("H", "E") else f"({form_text(b)})"
+        return f"{left} {sym} {right}"
+    return f"({form_text(a)}) {sym} ({form_text(b)})"
+
+
+def render(spec: Spec) -> str:
+    lines = []
+    if spec.encoding3:
+        lines.append("option encoding 3")
+    lines += [f"fluent {f}()" for f in spec.fluents] + [f"event {e}()" for e in spec.events]
+    if spec.noninertial:
+        lines.append("noninertial " + ", ".join(spec.noninertial))
+    for kind, e, f, cond in spec.effects:
+        head = f"{kind}({e}(),{f}(),time)"
+        lines.append(f"[time] {head}." if cond is None else f"[time] {lit_text(cond)} -> {head}.")
+    for f, pos, t in spec.observations:
+        lines.append(f"{'' if pos else '!'}HoldsAt({f}(),{t}).")
+    for e, t in spec.facts:
+        lines.append(f"Happens({e}(),{t}).")
+    for s in spec.sentences:
+        lines.append(f"[time] {form_text(s)}.")
+    if spec.xor:
+        lines.append("xor " + ", ".join(spec.xor))
+    lines += ["completion Happens", f"range time 0 {spec.tmax}", "range offset 1 1"]
+    return "\n".join(lines) + "\n"
+
+
 EFFECTS = ("Initiates", "Terminates", "Releases")
 
 
 @st.composite
-def domains(draw):
-    nf = draw(st.integers(1, 3))
+def specs(draw):
+    encoding3 = draw(st.booleans())
+    nf = draw(st.integers(1, 2))
     ne = draw(st.integers(1, 2))
-    tmax = draw(st.integers(1, 2 if nf <= 2 else 1))
+    tmax = draw(st.integers(1, 2 if nf + ne <= 3 else 1))
     fl = [f"F{i}" for i in range(nf)]
     ev = [f"E{i}" for i in range(ne)]
-    lit = st.tuples(st.sampled_from(fl), st.booleans())
-    lines = ["sort object", "object O"]
-    lines += [f"fluent {f}()" for f in fl] + [f"event {e}()" for e in ev]
-    for _ in range(draw(st.integers(0, 4))):
+    spec = Spec(fl, ev, tmax, encoding3)
+    if encoding3 and draw(st.booleans()):
+        spec.noninertial = [fl[-1]]
+    inertial = [f for f in fl if f not in spec.noninertial]
+
+    def hlit(offsets=(0,)):
+        return ("H", draw(st.sampled_from(fl)), draw(st.booleans()), draw(st.sampled_from(offsets)))
+
+    for _ in range(draw(st.integers(0, 3)) if inertial else 0):
         kind = draw(st.sampled_from(EFFECTS if draw(st.booleans()) else EFFECTS[:2]))
-        e, f = draw(st.sampled_from(ev)), draw(st.sampled_from(fl))
-        cond = draw(st.none() | lit)
-        head = f"{kind}({e}(),{f}(),time)"
-        if cond is None:
-            lines.append(f"[time] {head}.")
-        else:
-            g, pos = cond
-            lines.append(f"[time] {'' if pos else '!'}HoldsAt({g}(),time) -> {head}.")
-    for _ in range(draw(st.integers(0, 3))):
-        f, pos = draw(lit)
-        t = draw(st.integers(0, tmax))
-        lines.append(f"{'' if pos else '!'}HoldsAt({f}(),{t}).")
-    # At least one occurrence, so that `completion Happens` has a definition (an
-    # unlabelled completion of an undefined predicate is a no-op, as in the DEC reasoner).
-    for _ in range(draw(st.integers(1, 3))):
-        e, t = draw(st.sampled_from(ev)), draw(st.integers(0, tmax - 1))
-        lines.append(f"Happens({e}(),{t}).")
+        cond = hlit() if draw(st.booleans()) else None
+        spec.effects.append(
+            (kind, draw(st.sampled_from(ev)), draw(st.sampled_from(inertial)), cond)
+        )
     for _ in range(draw(st.integers(0, 2))):
-        (f, p), (g, q) = draw(lit), draw(lit)
-        later = "time+1" if draw(st.booleans()) else "time"
-        a = f"{'' if p else '!'}HoldsAt({f}(),time)"
-        b = f"{'' if q else '!'}HoldsAt({g}(),{later})"
-        lines.append(f"[time] {a} | {b}.")
-    lines += ["completion Happens", f"range time 0 {tmax}", "range offset 1 1"]
-    return "\n".join(lines) + "\n"
+        spec.observations.append(
+            (draw(st.sampled_from(fl)), draw(st.booleans()), draw(st.integers(0, tmax)))
+        )
+    for _ in range(draw(st.integers(0, 2))):
+        spec.facts.append((draw(st.sampled_from(ev)), draw(st.integers(0, tmax - 1))))
+    for _ in range(draw(st.integers(0, 2))):  # triggers, one or two events in the head
+        heads = draw(st.lists(st.sampled_from(ev), min_size=1, max_size=2, unique=True))
+        head: Form = ("E", heads[0], True, 0)
+        if len(heads) == 2:
+            head = ("and", head, ("E", heads[1], True, 0))
+        spec.sentences.append(("imp", hlit((0, 1)), head))
+    for _ in range(draw(st.integers(0, 1))):
+        spec.sentences.append(("or", hlit(), hlit((0, 1))))
+    for _ in range(draw(st.integers(0, 2))):  # chains: (a op1 b) op2 c
+        a, b, c = hlit(), hlit((0, 1)), hlit()
+        op1, op2 = draw(st.sampled_from(("imp", "iff"))), draw(st.sampled_from(("imp", "iff")))
+        spec.sentences.append((op2, (op1, a, b), c))
+    if ne == 2 and draw(st.booleans()):
+        spec.xor = tuple(ev)
+    return spec
 
 
-# ---------------------------------------------------------------- direct evaluation
-
-
-class Interp:
-    def __init__(self, holds, released, happens, tmax, effects):
-        self.holds, self.released, self.happens = holds, released, happens
-        self.tmax = tmax
-        self.effects = effects  # list of (pred, FormulaStmt)
-
-    def term(self, t, env):
-        if isinstance(t, sx.Var):
-            return env[t.name]
-        if isinstance(t, sx.Int):
-            return t.value
-        if isinstance(t, sx.Name):
-            return t.name
-        if isinstance(t, sx.App):
-            return (t.name, *[self.term(a, env) for a in t.args])
-        if isinstance(t, sx.Arith):
-            a, b = self.term(t.left, env), self.term(t.right, env)
-            return a + b if t.op == "+" else a - b
-        raise AssertionError(t)
-
-    def atom(self, pred, args):
-        if pred in EFFECTS:
-            return self.effect(pred, args)
-        t = args[-1]
-        if not 0 <= t <= self.tmax or (pred == "Happens" and t == self.tmax):
-            raise OutOfRange
-        name = args[0][0]
-        return {"HoldsAt": self.holds, "ReleasedAt": self.released, "Happens": self.happens}[pred][
-            (name, t)
-        ]
-
-    def effect(self, pred, args):
-        """The completion: some effect axiom of this predicate has a matching true instance."""
-        for kind, stmt in self.effects:
-            if kind != pred:
-                continue
-            f = stmt.formula
-            assert isinstance(f, sx.Quant)
-            for t in range(self.tmax + 1):
-                env = {"time": t}
-                body = f.body
-                head = body.right if isinstance(body, sx.Binary) else body
-                if tuple(self.term(a, env) for a in head.args) != args:
-                    continue
-                if not isinstance(body, sx.Binary) or self.formula(body.left, env):
-                    return True
-        return False
-
-    def formula(self, f, env):
-        if isinstance(f, sx.Atom):
-            return self.atom(f.pred, tuple(self.term(a, env) for a in f.args))
-        if isinstance(f, sx.Not):
-            return not self.formula(f.operand, env)
-        if isinstance(f, sx.Binary):
-            a = self.formula(f.left, env)
-            if f.op == "&":
-                return a and self.formula(f.right, env)
-            if f.op == "|":
-                return a or self.formula(f.right, env)
-            if f.op == "->":
-                return (not a) or self.formula(f.right, env)
-            return a == self.formula(f.right, env)
-        raise AssertionError(f)
-
-    def sentence(self, f):
-        """A closed sentence; instances mentioning a timepoint out of range drop out."""
-        if isinstance(f, sx.Quant):
-            assert f.kind == "forall"
-            for t in range(self.tmax + 1):
-                try:
-                    if not self.formula(f.body, {f.variables[0].name: t}):
-                        return False
-                except OutOfRange:
-                    continue
-            return True
-        try:
-            return self.formula(f, {})
-        except OutOfRange:
-            return True
+# ---------------------------------------------------------------- grounding and CNF
 
 
 class OutOfRange(Exception):
     pass
 
 
-def brute_force_count(text: str) -> int:
-    stmts = parse_text(text, "random.e").statements
-    formulas = [s for s in stmts if isinstance(s, sx.FormulaStmt)]
-    tmax = next(s.high for s in stmts if isinstance(s, sx.RangeDecl) and s.sort == "time")
-    fluents = [s.name for s in stmts if isinstance(s, sx.SymbolDecl) and s.kind == "fluent"]
-    events = [s.name for s in stmts if isinstance(s, sx.SymbolDecl) and s.kind == "event"]
+def ground(f: Form, t: int, tmax: int) -> Form:
+    """The instance at time t; atoms are ("H"|"E", name, time); out of range raises."""
+    if f[0] in ("H", "E"):
+        kind, name, pos, off = f
+        when = t + off
+        if when > tmax or (kind == "E" and when >= tmax):
+            raise OutOfRange
+        return ("lit", (kind, name, when), pos)
+    return (f[0], ground(f[1], t, tmax), ground(f[2], t, tmax))
 
-    def head_pred(s):
-        body = s.formula.body if isinstance(s.formula, sx.Quant) else s.formula
-        head = body.right if isinstance(body, sx.Binary) and body.op == "->" else body
-        return head.pred if isinstance(head, sx.Atom) else None
 
-    effects = [(head_pred(s), s) for s in formulas if head_pred(s) in EFFECTS]
-    narrative = {
-        (s.formula.args[0].name, s.formula.args[1].value)
-        for s in formulas
-        if isinstance(s.formula, sx.Atom) and s.formula.pred == "Happens"
-    }
-    others = [s for s in formulas if head_pred(s) not in EFFECTS]
-    happens = {(e, t): (e, t) in narrative for e in events for t in range(tmax)}
-    keys = [(f, t) for f in fluents for t in range(tmax + 1)]
+def cnf(f: Form, pol: bool = True) -> list[frozenset]:
+    """Clauses (frozensets of (atom, polarity)) of a ground formula at polarity pol."""
+    if f[0] == "lit":
+        return [frozenset({(f[1], f[2] == pol)})]
+    if f[0] == "not":
+        return cnf(f[1], not pol)
+    op, a, b = f
+    if op == "imp":
+        return cnf(("or", ("not", a), b), pol)
+    if op == "iff":
+        return cnf(("and", ("imp", a, b), ("imp", b, a)), pol)
+    if (op == "and") == pol:
+        return cnf(a, pol) + cnf(b, pol)
+    return [x | y for x in cnf(a, pol) for y in cnf(b, pol)]
+
+
+def evaluate(f: Form, val: dict) -> bool:
+    if f[0] == "lit":
+        return val[f[1]] == f[2]
+    op, a, b = f
+    x, y = evaluate(a, val), evaluate(b, val)
+    return {"and": x and y, "or": x or y, "imp": (not x) or y, "iff": x == y}[op]
+
+
+def clauses_of(spec: Spec) -> tuple[list[Form], list[frozenset]]:
+    """The ground instances of the sentences (for evaluation) and all their clauses."""
+    tmax = spec.tmax
+    instances: list[Form] = []
+    for s in spec.sentences:
+        for t in range(tmax + 1):
+            try:
+                instances.append(ground(s, t, tmax))
+            except OutOfRange:
+                continue
+    clauses = [c for inst in instances for c in cnf(inst)]
+    for e, t in spec.facts:
+        clauses.append(frozenset({(("E", e, t), True)}))
+    if spec.xor:
+        for t in range(tmax):
+            clauses.append(frozenset({(("E", e, t), True) for e in spec.xor}))
+            for a, b in itertools.combinations(spec.xor, 2):
+                clauses.append(frozenset({(("E", a, t), False), (("E", b, t), False)}))
+    return instances, clauses
+
+
+def completion(spec: Spec, clauses: list[frozenset]) -> list[tuple[tuple, list[list]]]:
+    """EEncodeCompletion for Happens: per atom, None (no constraint) or the bodies
+    (lists of literals to hold); an empty body list means the atom is false."""
+    out = []
+    for e in spec.events:
+        for t in range(spec.tmax + 1):
+            p = ("E", e, t)
+            found = False
+            bodies: list[list] = []
+            for c in clauses:
+                if (p, True) not in c:
+                    continue
+                found = True
+                rest = [(a, not pol) for a, pol in c if (a, pol) != (p, True)]
+                if rest:
+                    bodies.append(rest)
+            if not found:
+                out.append((p, []))
+            elif bodies:
+                out.append((p, bodies))
+    return out
+
+
+# ---------------------------------------------------------------- brute force
+
+
+def brute_force_count(spec: Spec) -> int:
+    tmax = spec.tmax
+    inertial = [f for f in spec.fluents if f not in spec.noninertial]
+    instances, clauses = clauses_of(spec)
+    comp = completion(spec, clauses)
+    holds_keys = [("H", f, t) for f in spec.fluents for t in range(tmax + 1)]
+    rel_keys = [(f, t) for f in inertial for t in range(tmax + 1)]
+    happ_keys = [("E", e, t) for e in spec.events for t in range(tmax)]
+    free = holds_keys + happ_keys
     count = 0
-    for hbits in itertools.product((False, True), repeat=len(keys)):
-        holds = dict(zip(keys, hbits, strict=True))
-        for rbits in itertools.product((False, True), repeat=len(keys)):
-            released = dict(zip(keys, rbits, strict=True))
-            m = Interp(holds, released, happens, tmax, effects)
-            if (
-                all(not released[(f, 0)] for f in fluents)
-                and _dec_axioms(m, fluents, events, tmax)
-                and all(m.sentence(s.formula) for s in others)
-            ):
+    for bits in itertools.product((False, True), repeat=len(free)):
+        val = dict(zip(free, bits, strict=True))
+        for e in spec.events:
+            val[("E", e, tmax)] = False
+        if not all(val[("H", f, t)] == pos for f, pos, t in spec.observations):
+            continue
+        if not all(any(val[a] == pol for a, pol in c) for c in clauses):
+            continue
+        if not _complete(comp, val):
+            continue
+        if not all(evaluate(i, val) for i in instances):
+            continue
+        for rbits in itertools.product((False, True), repeat=len(rel_keys)):
+            released = dict(zip(rel_keys, rbits, strict=True))
+            for f in spec.noninertial:
+                for t in range(tmax + 1):
+                    released[(f, t)] = True
+            if all(not released[(f, 0)] for f in inertial) and _dec_axioms(spec, val, released):
                 count += 1
     return count
 
 
-def _dec_axioms(m: Interp, fluents, events, tmax) -> bool:
-    def some(pred, f, t):
-        return any(m.happens[(e, t)] and m.effect(pred, ((e,), (f,), t)) for e in events)
+def _complete(comp, val: dict) -> bool:
+    for p, bodies in comp:
+        if val[p] and not any(all(val[a] == pol for a, pol in b) for b in bodies):
+            return False
+    return True
 
-    for f in fluents:
-        for t in range(tmax):
-            h0, h1 = m.holds[(f, t)], m.holds[(f, t + 1)]
-            r0, r1 = m.released[(f, t)], m.released[(f, t + 1)]
+
+def _effect(spec: Spec, kind: str, e: str, f: str, t: int, val: dict) -> bool:
+    for k, ee, ff, cond in spec.effects:
+        if (k, ee, ff) != (kind, e, f):
+            continue
+        if cond is None or val[("H", cond[1], t)] == cond[2]:
+            return True
+    return False
+
+
+def _dec_axioms(spec: Spec, val: dict, released: dict) -> bool:
+    def some(kind, f, t):
+        return any(val[("E", e, t)] and _effect(spec, kind, e, f, t, val) for e in spec.events)
+
+    for f in spec.fluents:
+        for t in range(spec.tmax):
+            h0, h1 = val[("H", f, t)], val[("H", f, t + 1)]
+            r0, r1 = released[(f, t)], released[(f, t + 1)]
             ini, ter, rel = (
                 some("Initiates", f, t),
                 some("Terminates", f, t),
@@ -226,15 +317,35 @@ def seecer_count(text: str) -> int:
     return run(dom, 0, explain=False).count
 
 
-@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(domains())
-def test_model_count_equals_brute_force(text: str) -> None:
-    assert seecer_count(text) == brute_force_count(text), text
+@settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(specs())
+def test_model_count_equals_brute_force(spec: Spec) -> None:
+    text = render(spec)
+    assert seecer_count(text) == brute_force_count(spec), text
 
 
 def test_oracle_sees_inertia() -> None:
-    text = "sort object\nobject O\nfluent F0()\nevent E0()\n!HoldsAt(F0(),0).\n"
-    text += "[time] Initiates(E0(),F0(),time).\nHappens(E0(),0).\n"
-    text += "completion Happens\nrange time 0 1\nrange offset 1 1\n"
+    spec = Spec(["F0"], ["E0"], 1, observations=[("F0", False, 0)], facts=[("E0", 0)])
+    spec.effects.append(("Initiates", "E0", "F0", None))
     # F0 false at 0, E0 initiates it: true at 1; nothing is released.
-    assert brute_force_count(text) == seecer_count(text) == 1
+    assert brute_force_count(spec) == seecer_count(render(spec)) == 1
+
+
+def test_oracle_unit_fact_and_trigger() -> None:
+    # The fact is a unit clause (no body); the trigger gives Happens(E0,0) -> F0(0).
+    spec = Spec(["F0"], ["E0"], 1, facts=[("E0", 0)])
+    spec.sentences.append(("imp", ("H", "F0", True, 0), ("E", "E0", True, 0)))
+    assert brute_force_count(spec) == seecer_count(render(spec)) == 1
+
+
+def test_oracle_reads_chains_left_to_right() -> None:
+    spec = Spec(["F0", "F1"], ["E0"], 1)
+    a, b = ("H", "F0", True, 0), ("H", "F1", True, 0)
+    spec.sentences.append(("imp", ("imp", a, b), a))  # (F0 -> F1) -> F0: F0 must hold
+    assert "HoldsAt(F0(),time) -> HoldsAt(F1(),time) -> HoldsAt(F0(),time)" in render(spec)
+    assert brute_force_count(spec) == seecer_count(render(spec)) == 2
+
+
+def test_oracle_counts_noninertial_state_under_encoding3() -> None:
+    spec = Spec(["F0"], ["E0"], 1, encoding3=True, noninertial=["F0"])
+    assert brute_force_count(spec) == seecer_count(render(spec)) == 4
