@@ -15,6 +15,7 @@ from pathlib import Path
 import pytest
 
 from seecer.dec.reasoner import load_domain, run
+from seecer.dec.session import Session
 
 CORPUS = Path(__file__).parent / "dec_reference"
 FILES = sorted(CORPUS.glob("*.e"))
@@ -41,6 +42,26 @@ def test_reference_count(path: Path):
     result = run(load_domain(str(path), []), 0, explain=False)
     assert result.exhausted
     assert result.count == count
+
+
+def _key(model) -> tuple:
+    j = model.to_json()
+    return (
+        tuple(sorted((k, tuple(v)) for k, v in j["fluents"].items())),
+        tuple(sorted((k, tuple(v)) for k, v in j["happens"].items())),
+        tuple(j["atoms"]),
+    )
+
+
+@pytest.mark.parametrize("path", FILES, ids=[p.stem for p in FILES])
+def test_session_has_the_models_of_the_one_shot_encoding(path: Path):
+    """The incremental Session (layer by layer) and the one-shot Encoder agree."""
+    one_shot = run(load_domain(str(path), []), 0, explain=False)
+    dom = load_domain(str(path), [])
+    session = Session(dom, horizon=dom.ranges["time"][1])
+    models, exhausted = session.models(0)
+    assert exhausted
+    assert {_key(m) for m in models} == {_key(m) for m in one_shot.models}
 
 
 def test_chains_warn_and_parentheses_do_not():
