@@ -113,3 +113,14 @@ def test_completion_of_a_huge_sentence_is_refused_with_its_position(tmp_path):
         solve(tmp_path, text)
     assert "clauses in CNF" in str(info.value)
     assert info.value.span.line == 3 + n + 1
+
+
+def test_effect_predicate_in_a_constraint_is_the_circumscribed_one(tmp_path):
+    # No effect axiom initiates F, so !Initiates(E(),F(),t) is true while grounding and
+    # the clause is satisfied; Happens(D(),0) is in no clause and false. The DEC
+    # reasoner rewrites such a sentence as it rewrites effect axioms.
+    text = EC + "fluent F()\nevent E()\nevent D()\n"
+    text += "[time] !Initiates(E(),F(),time) | Happens(D(),time).\ncompletion Happens\n" + T1
+    r = solve(tmp_path, text)
+    assert r.count == 2
+    assert all(m.to_json()["happens"]["0"] == [] for m in r.models)

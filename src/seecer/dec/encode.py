@@ -4,10 +4,12 @@ The encoding follows Mueller's: effect axioms (heads Initiates, Terminates,
 Releases, Trajectory, AntiTrajectory) are never ground into atoms; they are
 circumscribed by completion and substituted wherever those predicates occur,
 in particular into the DEC frame axioms, which are instantiated per fluent and
-timepoint. Every `completion [Label] P` statement adds P(x) -> OR(bodies) for
-each ground atom of P. Atoms whose value the completion already decides
-(`Happens` of an event no axiom can produce; `ReleasedAt` of an inertial fluent
-nothing releases) are fixed while grounding and never become SAT variables.
+timepoint. Every `completion [Label] P` statement completes P per ground clause,
+as the DEC reasoner does (`seecer.dec.completion`). Atoms whose value the
+completion already decides (`Happens` of an event no clause can produce, an atom
+a unit clause asserts; `ReleasedAt` of an inertial fluent nothing releases) are
+fixed while grounding and never become SAT variables. `mutex` and `xor` are the
+sentences of `seecer.dec.exclusion`.
 """
 
 from __future__ import annotations
