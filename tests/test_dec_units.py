@@ -976,3 +976,14 @@ def test_normal_diff_is_minimal_like_diff_program():
         "< b",
         "< d",
     ]
+
+
+def test_unsat_core_names_a_mutex_declaration():
+    from seecer.dec.report import describe_origin
+
+    text = "event A\nevent B\nmutex A, B\nHappens(A,0).\nHappens(B,0).\n"
+    r = run(domain_of(text + "range time 0 1\nrange offset 1 1\n"), 0)
+    assert r.count == 0
+    described = [describe_origin(r, o) for o in r.core]
+    assert any(d in ("t.e:3:1: mutex A, B", "t.e:3:1: mutex B, A") for d in described)
+    assert "t.e:4:1: Happens(A,0)" in described

@@ -15,7 +15,8 @@ share an argument exactly when the DEC reasoner's formula shares it:
   `xor A(agent), B(agent,agent)` does not.
 
 The xor disjunction is an ordinary sentence: it takes part in the completion of
-`Happens`, as in the DEC reasoner.
+`Happens`, as in the DEC reasoner. Each generated sentence is named after its
+declaration (`mutex A, B`), which an unsatisfiable core shows.
 """
 
 from __future__ import annotations
@@ -89,7 +90,8 @@ def exclusion_sentences(dom: Domain) -> list[Sentence]:
             fb, tb = _atom(b, nb, span)
             names = list(dict.fromkeys(na + nb))
             body = ir.FOr((ir.FNot(fa, span), ir.FNot(fb, span)), span)
-            out.append(Sentence(_quantified(body, names, sorts, ta or tb, span), None, span))
+            f = _quantified(body, names, sorts, ta or tb, span)
+            out.append(Sentence(f, None, span, name=f"mutex {a.name}, {b.name}"))
         if exactly_one and syms:
             atoms, names, sorts, timed = [], [], {}, False
             for s in syms:
@@ -100,5 +102,6 @@ def exclusion_sentences(dom: Domain) -> list[Sentence]:
                 atoms.append(f)
                 timed = timed or t
             body = ir.FOr(tuple(atoms), span) if len(atoms) > 1 else atoms[0]
-            out.append(Sentence(_quantified(body, names, sorts, timed, span), None, span))
+            f = _quantified(body, names, sorts, timed, span)
+            out.append(Sentence(f, None, span, name="xor " + ", ".join(s.name for s in syms)))
     return out

@@ -93,6 +93,8 @@ def describe_origin(result: RunResult, origin: int) -> str:
     text = ""
     if s.source is not None:
         text = " " + _short(s.source)
+    elif s.name is not None:
+        text = " " + s.name  # a generated sentence (mutex/xor)
     return f"{s.span}:{text}"
 
 
