@@ -24,7 +24,14 @@ from seecer.dec.cnf import GF, CnfBuilder, mk_and, mk_or, neg
 from seecer.dec.completion import ClauseDef, Status, clause_defs, normalize_head, status
 from seecer.dec.domain import Domain, Sentence
 from seecer.dec.exclusion import exclusion_sentences
-from seecer.dec.ground import EFFECT_PREDICATES, AtomPool, Definition, Grounder
+from seecer.dec.ground import (
+    EFFECT_PREDICATES,
+    AtomPool,
+    Definition,
+    Grounder,
+    _head_key,
+    _value_key,
+)
 from seecer.errors import DecSemanticError
 
 DEC_ORIGIN = -2
@@ -143,6 +150,7 @@ class Encoder:
         self.has_ec = "HoldsAt" in dom.symbols and "Happens" in dom.symbols
         self.constraints: list[Sentence] = []
         self._released: set[str | None] | None = None
+        self._groups: dict[str, list[dict[str | None, list[ClauseDef]]]] = {}
 
     def encode(self, extra: list[Sentence] | None = None) -> Encoding:
         start = _time.perf_counter()
@@ -298,7 +306,8 @@ class Encoder:
         g = self.g
         outer = g.truncated
         g.truncated = False
-        unit, body = self._complete_atom(self._completion_groups(key[0]), key[1])
+        pred, args = key
+        unit, body = self._complete_atom(pred, self._completion_groups(pred), args)
         truncated = g.truncated
         g.truncated = outer or truncated
         return unit, body, truncated
@@ -311,20 +320,33 @@ class Encoder:
         if body is not True:
             self.cnf.add(mk_or([-v, body]))
 
-    def _completion_groups(self, pred: str) -> list[list[ClauseDef]]:
-        """The clauses each completion statement of pred reads (one list per label)."""
+    def _completion_groups(self, pred: str) -> list[dict[str | None, list[ClauseDef]]]:
+        """The clauses each completion statement of pred reads (one group per label),
+        indexed by the key of the head's first argument (None: any)."""
+        cached = self._groups.get(pred)
+        if cached is not None:
+            return cached
         defs = self.clause_defs[pred]
         out = []
         for label in sorted(self.completion_labels[pred], key=lambda x: (x is not None, x or "")):
-            out.append(defs if label is None else [d for d in defs if d.label == label])
+            index: dict[str | None, list[ClauseDef]] = {}
+            for d in defs:
+                if label is None or d.label == label:
+                    index.setdefault(_head_key(d.head[0]) if d.head else None, []).append(d)
+            out.append(index)
+        self._groups[pred] = out
         return out
 
-    def _complete_atom(self, groups: list[list[ClauseDef]], args: tuple) -> tuple[bool, GF]:
+    def _complete_atom(
+        self, pred: str, groups: list[dict[str | None, list[ClauseDef]]], args: tuple
+    ) -> tuple[bool, GF]:
         """(a unit clause asserts the atom, the conjunction of its completions' bodies)."""
         unit = False
         bodies: list[GF] = []
-        for defs in groups:
-            st = self._status(defs, args)
+        k = _value_key(args[0]) if args else None
+        for number, index in enumerate(groups):
+            defs = index.get(k, []) + index.get(None, []) if k is not None else index.get(None, [])
+            st = self._status(pred, number, defs, args)
             unit = unit or st.unit
             if not st.unit and not st.nonunit:
                 return unit, False
@@ -332,11 +354,11 @@ class Encoder:
                 bodies.append(st.body)
         return unit, mk_and(bodies)
 
-    def _status(self, defs: list[ClauseDef], args: tuple) -> Status:
+    def _status(self, pred: str, group: int, defs: list[ClauseDef], args: tuple) -> Status:
         """The Status of one atom under one statement's clauses (cached per atom)."""
         if not defs:
             return Status()
-        key = ("completion", defs[0].pred, tuple(d.index for d in defs), args)
+        key = ("completion", pred, group, args)
         return self.g._tracked(self.g._def_cache, key, lambda: status(self.g, defs, args))
 
     def _fix(self, key: tuple, value: bool) -> None:
