@@ -64,6 +64,22 @@ def test_session_has_the_models_of_the_one_shot_encoding(path: Path):
     assert {_key(m) for m in models} == {_key(m) for m in one_shot.models}
 
 
+@pytest.mark.parametrize("path", FILES, ids=[p.stem for p in FILES])
+def test_session_at_every_horizon(path: Path):
+    """Moving a Session's horizon down and up gives the one-shot models of each horizon."""
+    dom = load_domain(str(path), [])
+    tmin, tmax = dom.ranges["time"]
+    session = Session(dom)
+    for h in [tmax, tmin, *range(tmin, tmax + 1)]:
+        session.set_horizon(h)
+        models, exhausted = session.models(0)
+        expected_dom = load_domain(str(path), [])
+        expected_dom.set_range("time", tmin, h)
+        expected = run(expected_dom, 0, explain=False)
+        assert exhausted and expected.exhausted
+        assert {_key(m) for m in models} == {_key(m) for m in expected.models}, f"horizon {h}"
+
+
 def test_chains_warn_and_parentheses_do_not():
     chained = load_domain(str(CORPUS / "chain_implication.e"), [])
     assert len(chained.warnings) == 1
