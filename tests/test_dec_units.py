@@ -529,10 +529,13 @@ def test_other_label_is_not_in_the_completion():
     assert run(domain_of(text), 0).count == 0
 
 
-def test_unlabelled_completion_of_undefined_predicate_is_a_no_op():
+def test_unlabelled_completion_of_undefined_predicate_makes_it_false():
     r = run(domain_of(EVENTS + "completion Happens\n"), 0)
-    # Nothing defines Happens: the events stay free (E1 at 0 and at 1: 4 models).
-    assert r.count == 4
+    # No clause has a Happens atom positive: every one is false (EEncodeCompletion's
+    # `!p`), exactly as for a labelled completion.
+    assert r.count == 1
+    m = r.models[0]
+    assert not any(happens(m, e, t) for e in ("E1", "E2") for t in range(3))
 
 
 def test_labelled_completion_without_definitions_makes_all_false():
@@ -973,3 +976,14 @@ def test_normal_diff_is_minimal_like_diff_program():
         "< b",
         "< d",
     ]
+
+
+def test_unsat_core_names_a_mutex_declaration():
+    from seecer.dec.report import describe_origin
+
+    text = "event A\nevent B\nmutex A, B\nHappens(A,0).\nHappens(B,0).\n"
+    r = run(domain_of(text + "range time 0 1\nrange offset 1 1\n"), 0)
+    assert r.count == 0
+    described = [describe_origin(r, o) for o in r.core]
+    assert any(d in ("t.e:3:1: mutex A, B", "t.e:3:1: mutex B, A") for d in described)
+    assert "t.e:4:1: Happens(A,0)" in described
