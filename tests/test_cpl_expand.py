@@ -236,7 +236,7 @@ def test_program_definitions() -> None:
         ("(defun f () (loop for x in l by 2))", "unbound variable L", 1, 28),
         ("(defun f (l) (loop for x in l collect x into y))", "INTO is not supported", 1, 41),
         ("(defun f () (do-retry c (retry)))", "unknown retry counter C", 1, 23),
-        ("(defun f () `(a ,@b . c))", "dotted pairs", 1, 21),
+        ("(defun f () `(a ,@b . c))", "a dotted list with ','", 1, 14),
         ("(defun f () (if 1))", "IF expects 2 to 3 arguments, got 1", 1, 13),
         ("(defun f (x) ,x)", "comma is not inside a backquote", 1, 14),
     ],

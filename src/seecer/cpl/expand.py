@@ -219,6 +219,8 @@ class Expander:
             return c.VarRef(self.variable(form, scope), form.span)
         if not form.items:
             return c.Const(None, form.span)
+        if form.tail is not None:
+            raise error(f"a dotted list is not a form: {show(form)}", form)
         head = form.items[0]
         if isinstance(head, Symbol):
             special = SPECIALS.get(head.name)

@@ -55,10 +55,12 @@ class String:
 
 @dataclass(frozen=True)
 class SList:
-    """A proper list `(a b c)`; quote forms are lists headed by QUOTE, QUASIQUOTE, ..."""
+    """A list `(a b c)`, or a dotted list `(a b . c)` when `tail` is set; quote forms are
+    lists headed by QUOTE, QUASIQUOTE, ..."""
 
     items: tuple[Form, ...]
     span: Span = field(default=NO_SPAN, compare=False)
+    tail: Form | None = None
 
 
 Form = Symbol | Keyword | Number | String | SList
@@ -68,6 +70,8 @@ QUASIQUOTE = "QUASIQUOTE"
 UNQUOTE = "UNQUOTE"
 UNQUOTE_SPLICING = "UNQUOTE-SPLICING"
 FUNCTION = "FUNCTION"
+#: the `package` of a symbol read as `#:name`
+UNINTERNED = "#"
 
 
 def head_name(form: Form) -> str | None:
@@ -85,6 +89,8 @@ def show(form: Form, limit: int = 60) -> str:
 
 def _show(form: Form) -> str:
     if isinstance(form, Symbol):
+        if form.package == UNINTERNED:
+            return f"#:{form.name}"
         return form.name if form.package is None else f"{form.package}:{form.name}"
     if isinstance(form, Keyword):
         return f":{form.name}"
@@ -92,4 +98,5 @@ def _show(form: Form) -> str:
         return form.text or str(form.value)
     if isinstance(form, String):
         return '"' + form.value.replace("\\", "\\\\").replace('"', '\\"') + '"'
-    return "(" + " ".join(_show(item) for item in form.items) + ")"
+    tail = "" if form.tail is None else " . " + _show(form.tail)
+    return "(" + " ".join(_show(item) for item in form.items) + tail + ")"

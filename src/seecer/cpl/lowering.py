@@ -7,6 +7,7 @@ from collections.abc import Sequence
 from seecer.cpl import core as c
 from seecer.cpl.errors import CplError
 from seecer.cpl.forms import Form, Keyword, Number, SList, String, Symbol, head_name, show
+from seecer.cpl.values import DottedList
 from seecer.dec.syntax import Span
 
 
@@ -23,6 +24,8 @@ def symbol(form: Form, what: str) -> Symbol:
 def slist(form: Form, what: str) -> SList:
     if not isinstance(form, SList):
         raise error(f"expected {what}, got {show(form)}", form)
+    if form.tail is not None:
+        raise error(f"expected {what}, got the dotted list {show(form)}", form)
     return form
 
 
@@ -51,7 +54,10 @@ def datum(form: Form) -> c.Value:
         return Symbol(form.name, form.package)
     if not form.items:
         return None
-    return tuple(datum(item) for item in form.items)
+    items = tuple(datum(item) for item in form.items)
+    if form.tail is not None:
+        return DottedList(items, datum(form.tail))
+    return items
 
 
 def and_(exprs: Sequence[c.Expr], span: Span) -> c.Expr:

@@ -7,7 +7,16 @@ from fractions import Fraction
 from typing import Any
 
 from seecer.cpl.forms import Keyword, Symbol
-from seecer.cpl.values import IDENTITY_ROTATION, DesignatorValue, Pose, Quaternion, Vec3
+from seecer.cpl.values import (
+    IDENTITY_ROTATION,
+    DesignatorValue,
+    DottedList,
+    Pose,
+    Quaternion,
+    Vec3,
+    dotted_cdr,
+    make_cons,
+)
 
 
 class NativeError(Exception):
@@ -105,9 +114,19 @@ def _nth(i: Any, lst: Any) -> Any:
 
 
 def _cons(a: Any, b: Any) -> Any:
-    if b is not None and not isinstance(b, tuple):
-        raise NativeError("dotted pairs are not supported (CONS onto a non-list)")
-    return (a, *as_list(b))
+    return make_cons(a, b)
+
+
+def _car(x: Any) -> Any:
+    if isinstance(x, DottedList):
+        return x.items[0]
+    return as_list(x)[0] if as_list(x) else None
+
+
+def _cdr(x: Any) -> Any:
+    if isinstance(x, DottedList):
+        return dotted_cdr(x)
+    return lisp_list(as_list(x)[1:])
 
 
 def _append(*lists: Any) -> Any:
@@ -124,7 +143,7 @@ def _member(x: Any, lst: Any) -> Any:
 
 def _assoc(key: Any, alist: Any) -> Any:
     for entry in as_list(alist):
-        if entry is not None and eql(as_list(entry)[0], key):
+        if entry is not None and eql(_car(entry), key):
             return entry
     return None
 
@@ -210,12 +229,12 @@ def _is_num(x: Any) -> bool:
 NATIVES: dict[str, Callable[..., Any]] = {
     "LIST": lambda *xs: lisp_list(xs),
     "CONS": _cons,
-    "CAR": lambda x: as_list(x)[0] if as_list(x) else None,
-    "CDR": lambda x: lisp_list(as_list(x)[1:]),
+    "CAR": _car,
+    "CDR": _cdr,
     "FIRST": lambda x: _nth(0, x),
     "SECOND": lambda x: _nth(1, x),
     "THIRD": lambda x: _nth(2, x),
-    "REST": lambda x: lisp_list(as_list(x)[1:]),
+    "REST": _cdr,
     "LAST": lambda x: lisp_list(as_list(x)[-1:]),
     "NTH": _nth,
     "APPEND": _append,
@@ -226,8 +245,8 @@ NATIVES: dict[str, Callable[..., Any]] = {
     "ASSOC": _assoc,
     "NULL": _predicate(lambda x: not truthy(x)),
     "ENDP": _predicate(lambda x: not as_list(x)),
-    "LISTP": _predicate(lambda x: x is None or isinstance(x, tuple)),
-    "CONSP": _predicate(lambda x: isinstance(x, tuple) and bool(x)),
+    "LISTP": _predicate(lambda x: x is None or isinstance(x, tuple | DottedList)),
+    "CONSP": _predicate(lambda x: isinstance(x, tuple | DottedList) and bool(x)),
     "NOT": _predicate(lambda x: not truthy(x)),
     "EQ": lambda a, b: truth(eql(a, b)),
     "EQL": lambda a, b: truth(eql(a, b)),

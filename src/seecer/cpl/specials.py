@@ -82,6 +82,8 @@ def _qq(ex: Expander, form: Form, scope: Scope) -> c.Expr:
         raise error("',@' is not inside a list", form)
     if head == QUASIQUOTE:
         raise error("nested backquote is not supported", form)
+    if form.tail is not None:
+        raise error("a dotted list with ',' inside a backquote is not supported", form)
     segments: list[c.Expr] = []
     group: list[c.Expr] = []
     for item in form.items:

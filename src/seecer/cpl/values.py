@@ -93,6 +93,32 @@ class DesignatorValue:
 
 
 @dataclass(frozen=True)
+class DottedList:
+    """An improper list `(a b . c)`: `items` (at least one) and a tail that is not a list."""
+
+    items: tuple[Any, ...]
+    tail: Any
+
+
+def make_cons(head: Any, rest: Any) -> Any:
+    """`(cons head rest)`: a tuple when `rest` is a list, else a `DottedList`."""
+    if rest is None:
+        return (head,)
+    if isinstance(rest, tuple):
+        return (head, *rest)
+    if isinstance(rest, DottedList):
+        return DottedList((head, *rest.items), rest.tail)
+    return DottedList((head,), rest)
+
+
+def dotted_cdr(value: DottedList) -> Any:
+    """The CDR of an improper list."""
+    if len(value.items) == 1:
+        return value.tail
+    return DottedList(value.items[1:], value.tail)
+
+
+@dataclass(frozen=True)
 class Failure:
     """A signalled condition: its type, message and the extra arguments of `fail`."""
 
@@ -143,6 +169,9 @@ def lisp_text(value: Any, escape: bool = True) -> str:
         return str(value)
     if isinstance(value, tuple):
         return "(" + " ".join(lisp_text(v, escape) for v in value) + ")"
+    if isinstance(value, DottedList):
+        items = " ".join(lisp_text(v, escape) for v in value.items)
+        return f"({items} . {lisp_text(value.tail, escape)})"
     if isinstance(value, DesignatorValue):
         props = " ".join(f"({k} {lisp_text(v, escape)})" for k, v in value.props)
         return f"#<{value.kind.upper()}-DESIGNATOR ({props})>"
