@@ -116,11 +116,14 @@ def test_bad_inputs_are_located(tmp_path: Path, capsys) -> None:
     assert main(["verify", str(plan), "--env", str(ENV)]) == 2
     err = capsys.readouterr().err
     assert "p.lisp:2:3" in err and "Fly" in err
+    # a function defined nowhere is an external (a note); with --strict an error
     plan.write_text("(defun main ()\n  (frobnicate 1))\n")
-    assert main(["verify", str(plan), "--env", str(ENV)]) == 2
-    assert "p.lisp:2:3" in capsys.readouterr().err
+    assert main(["verify", str(plan), "--env", str(ENV)]) == 1  # it cleans nothing
+    assert "p.lisp:2:3: note: external function frobnicate" in capsys.readouterr().err
+    assert main(["verify", str(plan), "--env", str(ENV), "--strict"]) == 2
+    assert "p.lisp:2:3: external function FROBNICATE (--strict)" in capsys.readouterr().err
     plan.write_text("(defun main ()\n  (print x))\n")
-    assert main(["verify", str(plan), "--env", str(ENV)]) == 2
+    assert main(["verify", str(plan), "--env", str(ENV), "--strict"]) == 2
     assert "p.lisp:2:10" in capsys.readouterr().err
     plan.write_text("(defun main (\n")
     assert main(["verify", str(plan), "--env", str(ENV)]) == 2

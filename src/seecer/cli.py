@@ -90,7 +90,7 @@ def _jobs(jobs: int, backend: str) -> int:
 def _verify(args: argparse.Namespace) -> int:
     from seecer.dec.reasoner import load_domain
     from seecer.verify.binding import Binding
-    from seecer.verify.plan import PlanOptions, PlanVerifier, load_plan
+    from seecer.verify.plan import PlanOptions, PlanVerifier
     from seecer.verify.plan_report import json_report, text_report
 
     inputs: dict[str, str] = {}
@@ -99,7 +99,10 @@ def _verify(args: argparse.Namespace) -> int:
         if not sep or not name or not spec:
             raise SeecerError(f"--input {item!r}: write NAME=SORT or NAME=VALUE")
         inputs[name] = spec
-    program = load_plan(args.plan)
+    from seecer.cpl.check import load_for_verify, plan_features
+
+    features = plan_features(args.feature, args.no_feature)
+    program, entry = load_for_verify(args.plan, args.entry, features, args.strict)
     dom = load_domain(args.env, args.include)
     if "time" in dom.range_spans:
         print(
@@ -108,7 +111,7 @@ def _verify(args: argparse.Namespace) -> int:
             file=sys.stderr,
         )
     options = PlanOptions(
-        entry=args.entry,
+        entry=entry,
         inputs=inputs,
         only=args.only or None,
         all=args.all,
@@ -254,9 +257,16 @@ def build_parser() -> argparse.ArgumentParser:
         "and its safety/goal properties. Exit codes: 0 Safe, 1 Unsafe, 2 bad input or an "
         "environment inconsistent with the plan, 3 Unknown (a limit was hit).",
     )
-    ver.add_argument("plan", help="the plan (.lisp)")
+    ver.add_argument(
+        "plan", nargs="+", help="the plan: .lisp files read in order, or an ASDF system (.asd)"
+    )
     ver.add_argument("--env", required=True, help="the environment (.e) with the properties")
-    ver.add_argument("--entry", default="main", help="entry function (default: main)")
+    ver.add_argument(
+        "--entry",
+        default="main",
+        help="entry function, pkg::name where needed (default: main, in the last package)",
+    )
+    _add_plan_reading(ver)
     ver.add_argument(
         "--input",
         action="append",
@@ -292,7 +302,44 @@ def build_parser() -> argparse.ArgumentParser:
         help="split the path at every symbolic branch and perform (slower; for comparison)",
     )
     ver.set_defaults(func=_verify)
+    chk = sub.add_parser(
+        "check",
+        help="read, expand and check CPL plan files without an environment",
+        description="List every problem of the plan files (file:line:col: message), then "
+        "the externals (functions and globals defined in no file read), then a summary. "
+        "Exit codes: 0 the code reachable from the entry (every function, without --entry) "
+        "is supported, 2 otherwise.",
+    )
+    chk.add_argument("plan", nargs="+", help=".lisp files read in order, or a system .asd")
+    chk.add_argument("--entry", default=None, help="check only what this function reaches")
+    chk.add_argument("--json", action="store_true", help="print one JSON object")
+    _add_plan_reading(chk)
+    chk.set_defaults(func=_check)
     return parser
+
+
+def _add_plan_reading(parser: argparse.ArgumentParser) -> None:
+    """The flags of reading plan code: features for `#+`/`#-`, and --strict."""
+    parser.add_argument(
+        "--feature",
+        action="append",
+        default=[],
+        metavar="NAME",
+        help="add a feature for #+/#- (default: those of SBCL on Linux; repeatable)",
+    )
+    parser.add_argument(
+        "--no-feature", action="append", default=[], metavar="NAME", help="remove a feature"
+    )
+    parser.add_argument(
+        "--strict", action="store_true", help="externals (functions defined nowhere) are errors"
+    )
+
+
+def _check(args: argparse.Namespace) -> int:
+    from seecer.cpl.check import check, plan_features
+
+    features = plan_features(args.feature, args.no_feature)
+    return check(args.plan, args.entry, features, args.strict, args.json)
 
 
 def main(argv: Sequence[str] | None = None) -> int:

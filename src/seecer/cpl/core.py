@@ -305,6 +305,8 @@ class Program:
 
     functions: dict[str, FunctionDef]
     globals: tuple[GlobalDef, ...] = ()
+    #: functions called but defined nowhere in the files read (see `seecer.cpl.load`)
+    externals: frozenset[str] = frozenset()
 
     def function(self, name: str) -> FunctionDef:
         """The function called `name` (case-insensitive)."""

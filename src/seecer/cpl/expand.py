@@ -240,6 +240,10 @@ class Expander:
         self.check_arity(head, len(args), form)
         return c.Call(head.name, self.exprs(args, scope), form.span)
 
+    def unknown_function(self, name: Symbol, form: Form) -> None:
+        """`#'name` of a function defined nowhere (an error here; see `seecer.cpl.load`)."""
+        raise error(f"unknown function {name.name}", form)
+
     def check_arity(self, head: Symbol, n: int, form: Form) -> None:
         """Raise unless `head` names a known function that accepts `n` arguments."""
         name = head.name

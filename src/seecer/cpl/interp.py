@@ -110,6 +110,10 @@ class _Retry(Exception):
         self.token = token
 
 
+#: Deepest nesting of function calls a run may reach (each costs Python stack).
+MAX_CALL_DEPTH = 5_000
+
+
 def run(
     program: c.Program,
     entry: str,
@@ -131,6 +135,7 @@ class Interpreter:
         self.globals: dict[str, Any] = {}
         self.trace = Trace()
         self.clock = 0
+        self.depth = 0  # calls in progress (bounded: deep recursion is a StepLimit)
         self.dispatch: dict[type, Callable[[Any, Env], Any]] = {
             c.Const: lambda e, env: e.value,
             c.VarRef: self._var,
@@ -268,6 +273,17 @@ class Interpreter:
     ) -> Any:
         if not params.accepts(len(args)):
             raise CplError(f"{name} expects {params.describe()} arguments, got {len(args)}", span)
+        if self.depth >= MAX_CALL_DEPTH:
+            raise StepLimit(
+                f"calls nested deeper than {MAX_CALL_DEPTH} (unbounded recursion?) in {name}", span
+            )
+        self.depth += 1
+        try:
+            return self._bind_and_eval(params, body, env, args)
+        finally:
+            self.depth -= 1
+
+    def _bind_and_eval(self, params: c.Params, body: c.Expr, env: Env, args: list[Any]) -> Any:
         frame = Env(env)
         for pname, value in zip(params.required, args, strict=False):
             frame.vars[pname] = value

@@ -114,7 +114,10 @@ def _nth(i: Any, lst: Any) -> Any:
 
 
 def _cons(a: Any, b: Any) -> Any:
-    return make_cons(a, b)
+    if b is None or isinstance(b, tuple | DottedList | int | Fraction | str | Keyword | Symbol):
+        return make_cons(a, b)
+    # anything else (a symbolic list, say) is for the caller to handle
+    raise NativeError(f"CONS onto a value that is not a list or an atom: {b!r}")
 
 
 def _car(x: Any) -> Any:

@@ -115,7 +115,7 @@ def _function(ex: Expander, form: SList, scope: Scope) -> c.Expr:
         return ex.expr(arg, scope)
     name = symbol(arg, "a function name")
     if name.name not in ex.functions and name.name not in BUILTINS:
-        raise error(f"unknown function {name.name}", arg)
+        ex.unknown_function(name, arg)
     return c.FunctionRef(name.name, form.span)
 
 

@@ -21,7 +21,7 @@ from seecer.cpl.errors import StepLimit
 from seecer.cpl.interp import Env, Interpreter, Performed
 from seecer.cpl.values import DesignatorValue, Pose, Vec3
 from seecer.dec.syntax import Span
-from seecer.symex import merge
+from seecer.symex import externals, merge
 from seecer.symex.values import (
     FALSE,
     TRUE,
@@ -130,12 +130,15 @@ class SymbolicInterpreter(Interpreter):
         # shared by every run of a search (runs replay the same computations).
         self.cache: dict = cache if cache is not None else {}
         self.speculating = 0  # inside a branch evaluated for merging: no decisions
+        self.opaque_calls = 0  # calls of externals so far in this run (numbers their values)
         self.merge_branches = True
 
     # ------------------------------------------------------------ concretization
 
     def concrete(self, value: Any, span: Span | None) -> Any:
         """A concrete value: symbolic parts are decided by the oracle (deeply)."""
+        if isinstance(value, externals.Opaque):
+            raise externals.cut(value, "its value is needed", span)
         if self.speculating and is_symbolic(value):
             raise merge.Unmergeable()
         if isinstance(value, SymBool):
@@ -166,6 +169,13 @@ class SymbolicInterpreter(Interpreter):
         return value
 
     def _truthy(self, value: Any, span: Span | None) -> bool:
+        if isinstance(value, externals.Opaque):
+            if self.speculating:
+                raise merge.Unmergeable()
+            branch = getattr(self.oracle, "branch_external", None)
+            if branch is None:
+                raise externals.cut(value, "the plan branches on it", span)
+            return branch(value, span)
         if self.speculating and is_symbolic(value):
             raise merge.Unmergeable()
         if isinstance(value, SymBool):
@@ -225,6 +235,11 @@ class SymbolicInterpreter(Interpreter):
 
     def apply(self, fn: Any, args: list[Any], span: Span | None) -> Any:
         name = fn.name if hasattr(fn, "name") and not isinstance(fn, str) else fn
+        if isinstance(name, str) and name in self.program.externals:
+            self.opaque_calls += 1
+            return externals.Opaque(name, span, self.opaque_calls)
+        if isinstance(fn, externals.Opaque):
+            raise externals.cut(fn, "it is called as a function", span)
         if isinstance(name, str) and name not in self.program.functions:
             symbolic = any(is_symbolic(a) or _nested_symbolic(a) for a in args)
             if symbolic:
@@ -262,6 +277,7 @@ class SymbolicInterpreter(Interpreter):
         return super().apply(fn, args, span)
 
     def _call_native(self, fn: Any, name: str, args: list[Any], span: Span | None) -> Any:
+        externals.check_native_args(name, args, span)
         value = self.sym_world.call_function(name, args, span)
         if value is not NOT_HANDLED:
             return value

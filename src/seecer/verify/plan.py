@@ -27,6 +27,7 @@ from seecer.dec.model import DecModel
 from seecer.dec.session import Session
 from seecer.errors import SeecerError
 from seecer.symex.engine import NOT_HANDLED, SymbolicInterpreter
+from seecer.symex.externals import ExternalCut
 from seecer.symex.knowledge import Knowledge
 from seecer.symex.search import (
     Decider,
@@ -390,6 +391,10 @@ class PlanVerifier:
             self._ensure_consistent()
         except _Stop as stop:
             return stop.end, stop.detail
+        except ExternalCut as exc:
+            if exc.message not in self.reasons:
+                self.reasons.append(exc.message)
+            return PathEnd.CUT, None
         except StepLimit as exc:
             self.reasons.append(f"a path exceeded --max-steps ({exc.message})")
             return PathEnd.CUT, None
@@ -699,6 +704,19 @@ class PlanVerifier:
         self._decided[value.negate().expr] = not chosen
         return chosen
 
+    def branch_external(self, value: Any, span) -> bool:
+        """A branch on an external's value: both sides, no condition on the environment
+        (the external may return anything); decided once per value and path."""
+        key = ("external", value.serial)
+        memo = self._decided.get(key)
+        if memo is not None:
+            return memo
+        self._commit()
+        label = f"external {value.name.lower()}"
+        i = self.decider.choose(label, [True, False], _always, span, lambda o: f"{o}".lower())
+        self._decided[key] = (True, False)[i]
+        return (True, False)[i]
+
     def choose(self, value: SymChoice, span) -> Any:
         memo = self._chosen.get(value)
         if memo is not None:
@@ -891,6 +909,9 @@ class _Oracle:
 
     def choose(self, value: SymChoice, span) -> Any:
         return self.v.choose(value, span)
+
+    def branch_external(self, value: Any, span) -> bool:
+        return self.v.branch_external(value, span)
 
 
 def load_plan(path: str):

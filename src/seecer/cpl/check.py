@@ -1,0 +1,125 @@
+"""`seecer check`: read, expand and check plan files without an environment; and the
+same loading for `seecer verify` (problems and externals printed, entry resolved).
+
+Text output: every problem as `file:line:col: message` (warnings say `warning:`), then
+every external as `file:line:col: note: external function NAME`, then one summary line.
+JSON output: `{"ok", "errors": [{"file","line","col","message"}],
+"externals": [{"name","file","line","col"}], "functions", "supported"}`.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from collections.abc import Iterable, Sequence
+from typing import TextIO
+
+from seecer.cpl import core as c
+from seecer.cpl.errors import CplError
+from seecer.cpl.load import External, Loaded, load_plan_files
+from seecer.cpl.reader import features_with
+from seecer.errors import SeecerError
+
+
+def plan_features(add: Iterable[str] = (), remove: Iterable[str] = ()) -> frozenset[str]:
+    """The reader features for `--feature` / `--no-feature`."""
+    return features_with(add, remove)
+
+
+def check(
+    paths: Sequence[str],
+    entry: str | None = None,
+    features: Iterable[str] | None = None,
+    strict: bool = False,
+    as_json: bool = False,
+    out: TextIO | None = None,
+    err: TextIO | None = None,
+) -> int:
+    """Run `seecer check`; returns the exit code (0 supported, 2 otherwise)."""
+    out = out or sys.stdout
+    err = err or sys.stderr
+    loaded = load_plan_files(paths, features, entry, strict)
+    if entry is not None and loaded.entry not in loaded.program.functions:
+        failed = {e.span for e in loaded.errors}
+        if not failed:
+            loaded.errors.append(CplError(f"the plan has no function {entry} (use --entry)"))
+    ok = not loaded.errors
+    if as_json:
+        for w in loaded.warnings:
+            print(f"{w.span}: warning: {w.message}" if w.span else f"warning: {w}", file=err)
+        print(json.dumps(_json(loaded, ok), indent=2), file=out)
+        return 0 if ok else 2
+    for e in loaded.errors:
+        print(str(e) if e.span else f"seecer: error: {e.message}", file=out)
+    for w in loaded.warnings:
+        print(f"{w.span}: warning: {w.message} (not reachable from the entry)", file=out)
+    for x in loaded.externals:
+        print(external_note(x), file=out)
+    print(summary(loaded), file=out)
+    return 0 if ok else 2
+
+
+def external_note(x: External) -> str:
+    """`file:line:col: note: external function NAME` (first use)."""
+    return f"{x.span}: note: external {x.kind} {x.shown.lower()}"
+
+
+def summary(loaded: Loaded) -> str:
+    n_err, n_warn, n_ext = len(loaded.errors), len(loaded.warnings), len(loaded.externals)
+    verdict = "supported" if not n_err else "not supported"
+    return (
+        f"{verdict}: {loaded.supported} of {loaded.functions} functions expand, "
+        f"{n_err} error{'s' * (n_err != 1)}, {n_warn} warning{'s' * (n_warn != 1)}, "
+        f"{n_ext} external{'s' * (n_ext != 1)}"
+    )
+
+
+def _json(loaded: Loaded, ok: bool) -> dict:
+    return {
+        "ok": ok,
+        "errors": [
+            {
+                "file": e.span.file if e.span else None,
+                "line": e.span.line if e.span else None,
+                "col": e.span.column if e.span else None,
+                "message": e.message,
+            }
+            for e in loaded.errors
+        ],
+        "externals": [
+            {
+                "name": x.shown.lower(),
+                "file": x.span.file,
+                "line": x.span.line,
+                "col": x.span.column,
+            }
+            for x in loaded.externals
+        ],
+        "functions": loaded.functions,
+        "supported": loaded.supported,
+    }
+
+
+def load_for_verify(
+    paths: Sequence[str],
+    entry: str,
+    features: Iterable[str] | None,
+    strict: bool,
+    err: TextIO | None = None,
+) -> tuple[c.Program, str]:
+    """Load plan files for `seecer verify`: problems and externals go to `err`; any
+    error is raised (exit 2) after all are printed.  Returns the program and the
+    entry's canonical name."""
+    err = err or sys.stderr
+    loaded = load_plan_files(paths, features, entry, strict)
+    for w in loaded.warnings:
+        print(f"{w.span}: warning: {w.message} (not reachable from the entry)", file=err)
+    for x in loaded.externals:
+        print(external_note(x), file=err)
+    if loaded.errors:
+        for e in loaded.errors[:-1]:
+            print(str(e), file=err)
+        last = loaded.errors[-1]
+        raise SeecerError(last.message, last.span)
+    assert loaded.entry is not None
+    return loaded.program, loaded.entry

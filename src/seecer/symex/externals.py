@@ -1,0 +1,81 @@
+"""Externals in a symbolic run: functions and globals the plan's files do not define.
+
+A call of an external returns an `Opaque` value that stands for *any* value: it has no
+effect on the environment, and it may be stored, passed on, put into lists and given to
+other externals freely.  A branch on it explores both sides (the value is NIL on one,
+something else on the other; the same value is decided once per path).  Wherever the
+plan needs to know more (a built-in that looks at it, a perform whose designator holds
+it), the path is cut with `ExternalCut`, which the verifier reports as Unknown, naming
+the external and where its value was needed.  So a plan whose behaviour depends on an
+external is never Safe when some value of the external breaks a property: that value's
+side is explored (Unsafe), or the path is cut (Unknown).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from seecer.cpl.errors import StepLimit
+from seecer.cpl.values import DesignatorValue, DottedList, Pose, Vec3
+from seecer.dec.syntax import Span
+
+#: Built-ins that only build data: an opaque argument is just stored.
+CONSTRUCTORS = frozenset({"LIST", "LIST*", "CONS", "IDENTITY", "VECTOR"})
+
+
+@dataclass(frozen=True)
+class Opaque:
+    """The value of an external's call: could be anything."""
+
+    name: str  # the external, as the plan names it
+    span: Span | None = field(default=None, compare=False)
+    serial: int = 0  # which call of an external in the run made it
+
+    def __str__(self) -> str:
+        return f"#<value of external {self.name.lower()}>"
+
+
+class ExternalCut(StepLimit):
+    """A path needs the value of an external: it is cut (verdict Unknown)."""
+
+
+def cut(value: Opaque, need: str, span: Span | None) -> ExternalCut:
+    """The exception for needing `value` (what for: `need`) at `span`."""
+    where = f" at {span}" if span is not None else ""
+    first = f" (called at {value.span})" if value.span is not None else ""
+    return ExternalCut(
+        f"a path depends on the external {value.name.lower()}{first}: {need}{where}", span
+    )
+
+
+def find_opaque(value: Any, depth: int = 0) -> Opaque | None:
+    """An opaque value inside `value` (lists, designators, poses), or None."""
+    if isinstance(value, Opaque):
+        return value
+    if depth > 50:
+        return None
+    if isinstance(value, tuple):
+        for v in value:
+            found = find_opaque(v, depth + 1)
+            if found is not None:
+                return found
+    elif isinstance(value, DottedList):
+        return find_opaque((*value.items, value.tail), depth + 1)
+    elif isinstance(value, DesignatorValue):
+        return find_opaque(tuple(v for _, v in value.props), depth + 1)
+    elif isinstance(value, Vec3):
+        return find_opaque((value.x, value.y, value.z), depth + 1)
+    elif isinstance(value, Pose):
+        return find_opaque((value.origin,), depth + 1)
+    return None
+
+
+def check_native_args(name: str, args: list[Any], span: Span | None) -> None:
+    """Cut the path when the built-in `name` would look at an opaque argument."""
+    if name in CONSTRUCTORS:
+        return
+    for arg in args:
+        found = find_opaque(arg)
+        if found is not None:
+            raise cut(found, f"its value is given to {name.lower()}", span)
