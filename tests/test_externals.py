@@ -1,0 +1,126 @@
+"""Externals are abstracted soundly: a plan that depends on a function defined nowhere is
+never Safe when some value of that function breaks a property.
+
+Oracle: every way of replacing the external calls by concrete values (NIL / T, or two
+keywords), each variant run concretely from every initial state (`plan_oracle`, which
+shares nothing with the symbolic executor but the designator conventions).  The
+symbolic verdict of the plan with the externals must be Unsafe iff some variant fails,
+or Unknown where the plan needs more of the value than its truth (never Safe then).
+"""
+
+from __future__ import annotations
+
+import itertools
+import json
+from pathlib import Path
+
+import pytest
+from plan_oracle import oracle
+
+from seecer.cli import main
+from seecer.verify.sequence import Verdict
+
+ROOT = Path(__file__).resolve().parent.parent
+ENV = ROOT / "examples" / "vacuum" / "vacuum_plan.e"
+
+HELPERS = """
+(defun clean-if-dirty ()
+  (when (exe:perform (desig:a motion (type detect)))
+    (exe:perform (desig:an action (type clean)))))
+(defun go-left () (exe:perform (desig:an action (type left))))
+(defun go-right () (exe:perform (desig:an action (type right))))
+(defun clean () (exe:perform (desig:an action (type clean))))
+"""
+
+# Each "@" is one call of an external; the variants put a value in each.
+TEMPLATES = {
+    "guarded-clean": "(go-left) (when @ (clean)) (go-right) (clean-if-dirty)",
+    "one-value-used-twice": (
+        "(let ((v @)) (go-left) (if v (clean-if-dirty) (clean)) (go-right) (when v (clean)))"
+    ),
+    "two-calls": "(go-left) (when @ (clean-if-dirty)) (go-right) (when @ (clean-if-dirty))",
+    "ignored": "@ (go-left) (clean-if-dirty) (go-right) (list @ (clean-if-dirty))",
+    "skips-the-work": "(go-left) (unless @ (clean-if-dirty)) (go-right) (clean-if-dirty)",
+}
+
+
+def _plan(body: str, values: list[str]) -> str:
+    parts = body.split("@")
+    text = parts[0]
+    for value, rest in zip(values, parts[1:], strict=True):
+        text += value + rest
+    return HELPERS + f"(defun main () {text})\n"
+
+
+def _symbolic(tmp_path: Path, name: str, text: str, capsys) -> tuple[int, dict]:
+    plan = tmp_path / f"{name}.lisp"
+    plan.write_text(text, encoding="utf-8")
+    code = main(["verify", str(plan), "--env", str(ENV), "--json", "--all"])
+    captured = capsys.readouterr()
+    assert "note: external function btr:simulate" in captured.err
+    return code, json.loads(captured.out)
+
+
+def _variants(tmp_path: Path, name: str, body: str, values: tuple[str, ...]) -> list:
+    runs = []
+    for combo in itertools.product(values, repeat=body.count("@")):
+        plan = tmp_path / f"{name}-{'-'.join(v.strip(':') for v in combo)}.lisp"
+        plan.write_text(_plan(body, list(combo)), encoding="utf-8")
+        runs.extend(oracle(plan, ENV))
+    return runs
+
+
+@pytest.mark.parametrize("name", sorted(TEMPLATES))
+def test_a_branch_on_an_external_explores_both_sides(tmp_path, capsys, name: str) -> None:
+    body = TEMPLATES[name]
+    code, data = _symbolic(
+        tmp_path, name, _plan(body, ["(btr:simulate 1)"] * body.count("@")), capsys
+    )
+    runs = _variants(tmp_path, name, body, ("nil", "t"))
+    concrete_unsafe = any(r.verdict is Verdict.UNSAFE for r in runs)
+    expected = "unsafe" if concrete_unsafe else "safe"
+    assert data["verdict"] == expected, (data.get("reasons"), [r.failing for r in runs])
+    assert code == (1 if concrete_unsafe else 0)
+    if concrete_unsafe:
+        failing = {v["property"] for cx in data["counterexamples"] for v in cx["violations"]}
+        # (a path ends at its first violation, so it may show fewer than the variants)
+        assert failing and failing <= {p for r in runs for p in r.failing}
+        # the counterexample names the external's decision on the path
+        steps = data["counterexamples"][0]["path"]
+        assert any("external simulate" in str(step) for step in steps) or name == "ignored"
+
+
+def test_the_templates_cover_both_answers(tmp_path) -> None:
+    """The oracle agrees some templates fail and some do not (the test can fail)."""
+    outcomes = {}
+    for name in ("ignored", "skips-the-work"):
+        runs = _variants(tmp_path, name, TEMPLATES[name], ("nil", "t"))
+        outcomes[name] = any(r.verdict is Verdict.UNSAFE for r in runs)
+    assert outcomes == {"ignored": False, "skips-the-work": True}
+
+
+def test_a_value_the_plan_inspects_is_never_safe(tmp_path, capsys) -> None:
+    # the plan compares the external's value: it cannot branch on truth alone
+    body = "(go-left) (when (eq @ :dirty) (clean-if-dirty)) (go-right) (clean-if-dirty)"
+    code, data = _symbolic(tmp_path, "inspect", _plan(body, ["(btr:simulate 1)"]), capsys)
+    runs = _variants(tmp_path, "inspect", body, (":dirty", ":clean"))
+    assert any(r.verdict is Verdict.UNSAFE for r in runs)  # :clean leaves room 1 dirty
+    assert data["verdict"] in ("unknown", "unsafe") and code in (1, 3)
+    if data["verdict"] == "unknown":
+        assert any("depends on the external simulate" in r for r in data["reasons"])
+
+
+def test_recursion_through_another_package_is_unknown_never_a_crash(tmp_path, capsys) -> None:
+    plan = tmp_path / "rec.lisp"
+    plan.write_text(
+        "(defpackage :demo (:use :cl :cram-executive :cram-designators))\n"
+        "(in-package :demo)\n"
+        "(defun park-arms () (pp-plans::park-arms))\n"
+        "(defun spin (n) (spin (+ n 1)))\n"
+        "(defun main () (park-arms) (perform (an action (type left))) (spin 0))\n",
+        encoding="utf-8",
+    )
+    assert main(["verify", str(plan), "--env", str(ENV)]) == 3
+    captured = capsys.readouterr()
+    assert "calls nested deeper than 5000" in captured.out
+    assert "internal error" not in captured.err
