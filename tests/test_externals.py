@@ -124,3 +124,64 @@ def test_recursion_through_another_package_is_unknown_never_a_crash(tmp_path, ca
     captured = capsys.readouterr()
     assert "calls nested deeper than 5000" in captured.out
     assert "internal error" not in captured.err
+
+
+def _verdict(tmp_path: Path, capsys, name: str, body: str, binding: str | None = None) -> dict:
+    plan = tmp_path / f"{name}.lisp"
+    plan.write_text(HELPERS + f"(defun main () {body})\n", encoding="utf-8")
+    argv = ["verify", str(plan), "--env", str(ENV), "--json", "--all"]
+    if binding is not None:
+        toml = tmp_path / f"{name}.toml"
+        toml.write_text(binding, encoding="utf-8")
+        argv += ["--binding", str(toml)]
+    main(argv)
+    data = json.loads(capsys.readouterr().out)
+    return {
+        "verdict": data["verdict"],
+        "actions": [cx["actions"] for cx in data["counterexamples"]],
+    }
+
+
+@pytest.mark.parametrize(
+    ("spec", "value"),
+    [('"t"', "t"), ('"nil"', "nil"), ("{ value = false }", "nil"), ("3", "3")],
+)
+def test_binding_fixes_an_external_value(tmp_path, capsys, spec: str, value: str) -> None:
+    body = "(go-left) (when @ (clean)) (go-right) (clean-if-dirty)"
+    fixed = _verdict(
+        tmp_path,
+        capsys,
+        "fixed",
+        body.replace("@", "(btr:simulate 1)"),
+        f'[externals]\n"btr:simulate" = {spec}\n',
+    )
+    assert fixed == _verdict(tmp_path, capsys, "literal", body.replace("@", value))
+
+
+def test_binding_makes_an_external_an_event(tmp_path, capsys) -> None:
+    body = "(go-left) @ (go-right) (clean-if-dirty)"
+    as_event = _verdict(
+        tmp_path,
+        capsys,
+        "event",
+        body.replace("@", "(pp-plans::wipe)"),
+        '[externals]\n"PP-PLANS::WIPE" = { event = "Clean" }\n',
+    )
+    performed = _verdict(tmp_path, capsys, "perform", body.replace("@", "(clean)"))
+    assert as_event == performed and performed["verdict"] == "unsafe"
+
+
+def test_binding_externals_are_checked(tmp_path, capsys) -> None:
+    plan = tmp_path / "p.lisp"
+    plan.write_text(HELPERS + "(defun main () (btr:simulate) (go-left))\n", encoding="utf-8")
+    for toml, message in [
+        ('[externals]\n"btr:other" = 1\n', "the plan calls no such external"),
+        ('[externals]\n"btr:simulate" = { dec = "X", event = "Y" }\n', "exactly one of"),
+        ('[externals]\n"btr:simulate" = "(unclosed"\n', "never closed"),
+        ('[externals]\n"btr:simulate" = [1, 2]\n', "give a string, number or table"),
+    ]:
+        path = tmp_path / "b.toml"
+        path.write_text(toml, encoding="utf-8")
+        assert main(["verify", str(plan), "--env", str(ENV), "--binding", str(path)]) == 2
+        err = capsys.readouterr().err
+        assert message in err and "Traceback" not in err

@@ -102,7 +102,7 @@ def _verify(args: argparse.Namespace) -> int:
     from seecer.cpl.check import load_for_verify, plan_features
 
     features = plan_features(args.feature, args.no_feature)
-    program, entry = load_for_verify(args.plan, args.entry, features, args.strict)
+    program, entry, externals = load_for_verify(args.plan, args.entry, features, args.strict)
     dom = load_domain(args.env, args.include)
     if "time" in dom.range_spans:
         print(
@@ -130,7 +130,12 @@ def _verify(args: argparse.Namespace) -> int:
         if os.path.exists(beside):
             binding_path = beside
             print(f"note: using the binding {os.path.relpath(beside)}", file=sys.stderr)
-    verifier = PlanVerifier(program, dom, Binding.load(binding_path), options, domain_path=args.env)
+    binding = Binding.load(binding_path)
+    verifier = PlanVerifier(program, dom, binding, options, domain_path=args.env)
+    if binding.externals:
+        from seecer.verify.externals import match
+
+        verifier.external_specs = match(binding.externals, externals, str(binding_path))
     result = _run_with_progress(verifier)
     if result.inconsistency is not None:
         data = {"verdict": "inconsistent", "inconsistency": result.inconsistency}

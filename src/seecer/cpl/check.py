@@ -106,10 +106,10 @@ def load_for_verify(
     features: Iterable[str] | None,
     strict: bool,
     err: TextIO | None = None,
-) -> tuple[c.Program, str]:
+) -> tuple[c.Program, str, list[External]]:
     """Load plan files for `seecer verify`: problems and externals go to `err`; any
-    error is raised (exit 2) after all are printed.  Returns the program and the
-    entry's canonical name."""
+    error is raised (exit 2) after all are printed.  Returns the program, the entry's
+    canonical name and the externals."""
     err = err or sys.stderr
     loaded = load_plan_files(paths, features, entry, strict)
     for w in loaded.warnings:
@@ -122,4 +122,4 @@ def load_for_verify(
         last = loaded.errors[-1]
         raise SeecerError(last.message, last.span)
     assert loaded.entry is not None
-    return loaded.program, loaded.entry
+    return loaded.program, loaded.entry, loaded.externals

@@ -236,8 +236,7 @@ class SymbolicInterpreter(Interpreter):
     def apply(self, fn: Any, args: list[Any], span: Span | None) -> Any:
         name = fn.name if hasattr(fn, "name") and not isinstance(fn, str) else fn
         if isinstance(name, str) and name in self.program.externals:
-            self.opaque_calls += 1
-            return externals.Opaque(name, span, self.opaque_calls)
+            return self._external(name, args, span)
         if isinstance(fn, externals.Opaque):
             raise externals.cut(fn, "it is called as a function", span)
         if isinstance(name, str) and name not in self.program.functions:
@@ -275,6 +274,21 @@ class SymbolicInterpreter(Interpreter):
                     args = [self.concrete(a, span) for a in args]
             return self._call_native(fn, name, args, span)
         return super().apply(fn, args, span)
+
+    def _external(self, name: str, args: list[Any], span: Span | None) -> Any:
+        """A call of an external: the binding's override, else an opaque value."""
+        find = getattr(self.sym_world, "external_spec", None)
+        spec = find(name) if find is not None else None
+        if spec is None:
+            self.opaque_calls += 1
+            return externals.Opaque(name, span, self.opaque_calls)
+        if spec.has_value:
+            return spec.value
+        args = [self.concrete(a, span) for a in args]
+        result = self.sym_world.external_call(spec, args, span)  # type: ignore[attr-defined]
+        if isinstance(result, DesignatorValue):  # an event: performed here
+            return self.eval(c.Perform(c.Const(result, span), span), Env())  # type: ignore[arg-type]
+        return result
 
     def _call_native(self, fn: Any, name: str, args: list[Any], span: Span | None) -> Any:
         externals.check_native_args(name, args, span)

@@ -54,6 +54,7 @@ class Binding:
     poses: list[tuple[str, tuple[Fraction, Fraction, Fraction]]] = field(default_factory=list)
     functions: dict[str, FunctionBinding] = field(default_factory=dict)
     constants: dict[str, str] = field(default_factory=dict)
+    externals: dict[str, Any] = field(default_factory=dict)  # see seecer.verify.externals
     path: str | None = None
 
     @classmethod
@@ -86,6 +87,10 @@ class Binding:
                 b.functions[name.upper()] = FunctionBinding(str(spec["dec"]), scale)
         for plan_name, const in data.get("constants", {}).items():
             b.constants[plan_name.upper().lstrip(":")] = str(const)
+        if "externals" in data:
+            from seecer.verify.externals import parse_specs
+
+            b.externals = parse_specs(data["externals"], path)
         return b
 
 

@@ -823,6 +823,32 @@ class PlanVerifier:
         s = self.session
         self.replay.op(("assume", cond.expr), lambda: s.add(cond.build(s)))
 
+    external_specs: dict = {}  # canonical external name -> ExternalSpec (the binding's)
+
+    def external_spec(self, name: str) -> Any:
+        return self.external_specs.get(name)
+
+    def external_call(self, spec: Any, args: list[Any], span) -> Any:
+        """A `[externals]` override that reads a DEC function or performs an event."""
+        from seecer.cpl.forms import Keyword
+        from seecer.cpl.values import DesignatorValue
+        from seecer.verify.binding import FunctionBinding, kebab
+
+        what = f"external {spec.key}"
+        try:
+            if spec.dec is not None:
+                return self.mapper.call_function(FunctionBinding(spec.dec, spec.scale), args, what)
+            sym = self.dom.symbols.get(spec.event)
+            if sym is None or sym.sort != "event" or len(args) != len(sym.arg_sorts):
+                n = len(sym.arg_sorts) if sym is not None else 0
+                raise SeecerError(f"{what}: no event {spec.event} of {len(args)} arguments ({n})")
+            keys = self.mapper.binding.events.get(spec.event) or list(sym.arg_sorts)
+            props = [("TYPE", Keyword(kebab(spec.event)))]
+            props += [(k.upper(), a) for k, a in zip(keys, args, strict=False)]
+            return DesignatorValue("action", tuple(props))
+        except SeecerError as exc:
+            raise SeecerError(exc.message, span) from None
+
     def call_function(self, name: str, args: list[Any], span) -> Any:
         fb = self.mapper.function_for(name)
         if fb is None:
@@ -895,6 +921,12 @@ class _World:
 
     def call_function(self, name: str, args: list[Any], span) -> Any:
         return self.v.call_function(name, args, span)
+
+    def external_spec(self, name: str) -> Any:
+        return self.v.external_spec(name)
+
+    def external_call(self, spec: Any, args: list[Any], span) -> Any:
+        return self.v.external_call(spec, args, span)
 
     def perform_options(self, options: list, step: int, span) -> Any:
         return self.v.perform_options(options, step, span)
