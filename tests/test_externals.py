@@ -185,3 +185,51 @@ def test_binding_externals_are_checked(tmp_path, capsys) -> None:
         assert main(["verify", str(plan), "--env", str(ENV), "--binding", str(path)]) == 2
         err = capsys.readouterr().err
         assert message in err and "Traceback" not in err
+
+
+ROOMS = """\
+load foundations/Root.e
+load foundations/EC.e
+sort place
+place Kitchen, Hall, Lab
+fluent At(place)
+event GoTo(place)
+[place1,place2,time] HoldsAt(At(place1),time) & HoldsAt(At(place2),time) -> place1=place2.
+[place,time] Initiates(GoTo(place),At(place),time).
+[place1,place2,time] HoldsAt(At(place1),time) & place1!=place2 ->
+  Terminates(GoTo(place2),At(place1),time).
+HoldsAt(At(Kitchen),0).
+safety NeverInLab: [time] !HoldsAt(At(Lab),time).
+"""
+
+
+def test_an_external_as_a_designator_property_ranges_over_the_sort(tmp_path, capsys) -> None:
+    env = tmp_path / "rooms.e"
+    env.write_text(ROOMS, encoding="utf-8")
+
+    def verify(body: str, binding: str | None = None) -> tuple[int, dict]:
+        plan = tmp_path / "p.lisp"
+        plan.write_text(f"(defun main () {body})\n", encoding="utf-8")
+        argv = ["verify", str(plan), "--env", str(env), "--json", "--all"]
+        if binding is not None:
+            (tmp_path / "b.toml").write_text(binding, encoding="utf-8")
+            argv += ["--binding", str(tmp_path / "b.toml")]
+        code = main(argv)
+        return code, json.loads(capsys.readouterr().out)
+
+    go = "(exe:perform (desig:an action (type go-to) (place {})))"
+    # the oracle: each constant written in the plan
+    literal = {p: verify(go.format(p))[1]["verdict"] for p in (":kitchen", ":hall", ":lab")}
+    assert literal == {":kitchen": "safe", ":hall": "safe", ":lab": "unsafe"}
+    code, data = verify(go.format("(cram-tf:pick-a-place)"))
+    assert (code, data["verdict"]) == (1, "unsafe")
+    assert data["counterexamples"][0]["actions"] == {"0": ["GoTo(Lab)"]}
+    # pinned by the binding to a safe place, it is Safe
+    code, data = verify(
+        go.format("(cram-tf:pick-a-place)"), '[externals]\n"cram-tf:pick-a-place" = ":hall"\n'
+    )
+    assert (code, data["verdict"]) == (0, "safe")
+    # the same external value twice: one choice, so going there twice is still one place
+    twice = "(let ((?p (cram-tf:pick-a-place))) {} {})".format(go.format("?p"), go.format("?p"))
+    code, data = verify(twice)
+    assert data["verdict"] == "unsafe" and data["paths"] == 3

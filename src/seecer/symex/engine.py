@@ -290,6 +290,20 @@ class SymbolicInterpreter(Interpreter):
             return self.eval(c.Perform(c.Const(result, span), span), Env())  # type: ignore[arg-type]
         return result
 
+    def _pin_externals(self, desig: Any, span: Span | None) -> Any:
+        """An external's value as a property of a performed designator: the world lets it
+        range over the sort of the event argument it fills (a choice on the path)."""
+        choose = getattr(self.sym_world, "choose_external_value", None)
+        if choose is None or not isinstance(desig, DesignatorValue):
+            return desig
+        if not any(isinstance(v, externals.Opaque) for _, v in desig.props):
+            return desig
+        props = tuple(
+            (k, choose(desig, k, v, span) if isinstance(v, externals.Opaque) else v)
+            for k, v in desig.props
+        )
+        return DesignatorValue(desig.kind, props)
+
     def _call_native(self, fn: Any, name: str, args: list[Any], span: Span | None) -> Any:
         externals.check_native_args(name, args, span)
         value = self.sym_world.call_function(name, args, span)
@@ -451,7 +465,7 @@ class SymbolicInterpreter(Interpreter):
         return _choice(options, "(remove ...)")
 
     def _perform(self, e: c.Perform, env: Env) -> Any:
-        desig = self.eval(e.designator, env)
+        desig = self._pin_externals(self.eval(e.designator, env), e.span)
         leaves = _leaves(desig) if self.merge_branches else []
         if leaves:
             options = _designator_options(desig, leaves)

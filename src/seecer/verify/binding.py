@@ -193,6 +193,20 @@ class Mapper:
             args.append(self.to_dec(value, sort, f"{what}, {name} argument {i + 1}"))
         return (name, *args)
 
+    def argument_sort(self, desig: dict, prop: str) -> str | None:
+        """The sort of the argument of the designator's event that property `prop` fills."""
+        dname = str(desig.get("type", ""))
+        name = self.binding.event_names.get(_norm_key(dname.lstrip(":"))) or camel(dname)
+        sym = self.dom.symbols.get(name)
+        if sym is None or sym.kind != "ctor" or sym.sort != "event":
+            return None
+        keys = self.binding.events.get(name)
+        for i, sort in enumerate(sym.arg_sorts):
+            key = keys[i] if keys and i < len(keys) else sort
+            if _norm_key(key) == _norm_key(prop):
+                return sort
+        return None
+
     def _prop(self, desig: dict, key: str | None, sort: str) -> Any:
         wanted = _norm_key(key or sort)
         for k, v in desig.items():

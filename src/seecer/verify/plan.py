@@ -849,6 +849,25 @@ class PlanVerifier:
         except SeecerError as exc:
             raise SeecerError(exc.message, span) from None
 
+    def choose_external_value(self, desig: Any, key: str, value: Any, span) -> Any:
+        """An external's value as the property `key` of a performed designator: any
+        constant of the sort of the event argument it fills, chosen on the path (the
+        same value of the same call everywhere on it)."""
+        from seecer.symex.externals import cut
+
+        sort = self.mapper.argument_sort(desig.to_plain(), key.lower())
+        if sort is None or not self.dom.domain(sort):
+            raise cut(value, f"it is the designator property {key.lower()}", span)
+        memo_key = ("external value", value.serial, sort)
+        if memo_key in self._decided:
+            return self._decided[memo_key]
+        self._commit()
+        options = [self.mapper.to_plan(v) for v in self.dom.domain(sort)]
+        label = f"external {value.name.lower()} as {key.lower()}"
+        i = self.decider.choose(label, options, _always, span, _show_plan_value)
+        self._decided[memo_key] = options[i]
+        return options[i]
+
     def call_function(self, name: str, args: list[Any], span) -> Any:
         fb = self.mapper.function_for(name)
         if fb is None:
@@ -924,6 +943,9 @@ class _World:
 
     def external_spec(self, name: str) -> Any:
         return self.v.external_spec(name)
+
+    def choose_external_value(self, desig: Any, key: str, value: Any, span) -> Any:
+        return self.v.choose_external_value(desig, key, value, span)
 
     def external_call(self, spec: Any, args: list[Any], span) -> Any:
         return self.v.external_call(spec, args, span)
