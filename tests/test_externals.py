@@ -41,6 +41,11 @@ TEMPLATES = {
     "two-calls": "(go-left) (when @ (clean-if-dirty)) (go-right) (when @ (clean-if-dirty))",
     "ignored": "@ (go-left) (clean-if-dirty) (go-right) (list @ (clean-if-dirty))",
     "skips-the-work": "(go-left) (unless @ (clean-if-dirty)) (go-right) (clean-if-dirty)",
+    # a pure branch that could be merged into one value: the external's side may be NIL
+    "merged-branch": (
+        "(go-left) (let ((v (if (exe:perform (desig:a motion (type detect))) :dirty @)))"
+        " (unless v (clean)))"
+    ),
 }
 
 
@@ -86,7 +91,7 @@ def test_a_branch_on_an_external_explores_both_sides(tmp_path, capsys, name: str
         # (a path ends at its first violation, so it may show fewer than the variants)
         assert failing and failing <= {p for r in runs for p in r.failing}
         # the counterexample names the external's decision on the path
-        steps = data["counterexamples"][0]["path"]
+        steps = [step for cx in data["counterexamples"] for step in cx["path"]]
         assert any("external simulate" in str(step) for step in steps) or name == "ignored"
 
 

@@ -219,6 +219,8 @@ class SymbolicInterpreter(Interpreter):
         try:
             then_value = self.eval(e.then, env)
             else_value = self.eval(e.else_, env)
+            if externals.find_opaque((then_value, else_value)) is not None:
+                return _MISS  # an external's value may be NIL: never an option of a merge
             return _value_of(merge.merged(test, then_value, else_value), "(if ...)")
         except StepLimit:
             raise
