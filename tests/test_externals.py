@@ -238,3 +238,11 @@ def test_an_external_as_a_designator_property_ranges_over_the_sort(tmp_path, cap
     twice = "(let ((?p (cram-tf:pick-a-place))) {} {})".format(go.format("?p"), go.format("?p"))
     code, data = verify(twice)
     assert data["verdict"] == "unsafe" and data["paths"] == 3
+
+
+def test_a_builtin_never_compares_an_external_value(tmp_path, capsys) -> None:
+    # EQ of a symbolic detection result and an external's value: never decided by identity
+    body = "(go-left) (when (eq (exe:perform (desig:a motion (type detect))) @) (clean))"
+    code, data = _symbolic(tmp_path, "eq", _plan(body, ["(btr:simulate)"]), capsys)
+    assert (code, data["verdict"]) == (3, "unknown")
+    assert any("its value is given to eq" in r for r in data["reasons"])

@@ -242,6 +242,7 @@ class SymbolicInterpreter(Interpreter):
         if isinstance(fn, externals.Opaque):
             raise externals.cut(fn, "it is called as a function", span)
         if isinstance(name, str) and name not in self.program.functions:
+            externals.check_native_args(name, args, span)
             symbolic = any(is_symbolic(a) or _nested_symbolic(a) for a in args)
             if symbolic:
                 key = (name, tuple(args))
