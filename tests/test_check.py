@@ -180,3 +180,23 @@ def test_hostile_input_is_a_located_exit_2(tmp_path, capsys, data, where, messag
         assert main(argv) == 2
         err = capsys.readouterr().err
         assert f"{plan}{where} " in err and message in err and "Traceback" not in err
+
+
+def test_top_level_calls_of_externals_are_ignored_with_a_warning(tmp_path, capsys) -> None:
+    plan = write(
+        tmp_path,
+        "setup.lisp",
+        "(defun init () 1)\n"
+        "(roslisp-utilities:register-ros-init-function init)\n"
+        "(man-int:def-object-type-to-gripper-transforms :cup :left)\n"
+        "(defun main () (init))\n",
+    )
+    assert main(["check", str(plan)]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out[0].startswith(f"{plan}:2:1: warning: top-level form (ROSLISP-UTILITIES:")
+    assert out[0].endswith("of an external ignored (an external has no effect on the environment)")
+    assert out[1].startswith(f"{plan}:3:1: warning: top-level form (MAN-INT:DEF-OBJECT")
+    assert out[-1] == "supported: 2 of 2 functions expand, 0 errors, 2 warnings, 0 externals"
+    # a top-level call of the plan's own function is not ignored: it is not supported
+    write(tmp_path, "own.lisp", "(defun init () 1)\n(init)\n")
+    assert main(["check", str(tmp_path / "own.lisp")]) == 2

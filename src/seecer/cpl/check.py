@@ -52,7 +52,7 @@ def check(
     for e in loaded.errors:
         print(str(e) if e.span else f"seecer: error: {e.message}", file=out)
     for w in loaded.warnings:
-        print(f"{w.span}: warning: {w.message} (not reachable from the entry)", file=out)
+        print(f"{w.span}: warning: {w.message}", file=out)
     for x in loaded.externals:
         print(external_note(x), file=out)
     print(summary(loaded), file=out)
@@ -113,7 +113,7 @@ def load_for_verify(
     err = err or sys.stderr
     loaded = load_plan_files(paths, features, entry, strict)
     for w in loaded.warnings:
-        print(f"{w.span}: warning: {w.message} (not reachable from the entry)", file=err)
+        print(f"{w.span}: warning: {w.message}", file=err)
     for x in loaded.externals:
         print(external_note(x), file=err)
     if loaded.errors:

@@ -81,6 +81,7 @@ def load_plan_files(
     resolved = resolve(forms_by_file, frozenset(BUILTINS) | frozenset(SPECIALS))
     forms = [f for f in resolved.forms if head_name(f) not in DECLARATIONS]
     set_aside: dict[int, CplError] = {}
+    ignored: list[CplError] = []
     while True:
         kept = [f for i, f in enumerate(forms) if i not in set_aside]
         expander = _LenientExpander(kept)
@@ -92,6 +93,14 @@ def load_plan_files(
             if index is None or index in set_aside or len(set_aside) >= MAX_PROBLEMS:
                 raise
             set_aside[index] = err
+            if _external_toplevel(forms[index], forms, err):
+                ignored.append(
+                    CplError(
+                        f"top-level form {show(forms[index], 40)} of an external ignored "
+                        "(an external has no effect on the environment)",
+                        forms[index].span,
+                    )
+                )
     entry_name = resolved.function_name(entry) if entry is not None else None
     defined = {i: _defined(forms[i]) for i in set_aside}
     failed_names = {name for name in defined.values() if name is not None}
@@ -105,11 +114,17 @@ def load_plan_files(
     )
     loaded = Loaded(program, resolved, externals=externals, entry=entry_name)
     reach = reachable(program, entry_name) if entry_name is not None else None
+    ignored_spans = {w.span for w in ignored}
+    loaded.warnings.extend(ignored)
     for index in sorted(set_aside):
         err = set_aside[index]
         name = defined[index]
+        if forms[index].span in ignored_spans:
+            continue
         if reach is not None and name is not None and name not in reach:
-            loaded.warnings.append(err)
+            loaded.warnings.append(
+                CplError(f"{err.message} (not reachable from the entry)", err.span)
+            )
         else:
             loaded.errors.append(err)
     loaded.functions = sum(1 for f in forms if head_name(f) in _FUNCTION_DEFINERS)
@@ -168,6 +183,19 @@ class _LenientExpander(Expander):
             for e in self.externals.values()
             if e.kind == "variable"
         ]
+
+
+def _external_toplevel(form: Form, forms: Sequence[Form], err: CplError) -> bool:
+    """A top-level call of an external function or macro (`(register-ros-init-function
+    init)`, a library's `def...` macro): nothing the plan defines or seecer implements."""
+    if not err.message.startswith("unsupported top-level form"):
+        return False
+    head = form.items[0] if isinstance(form, SList) and form.items else None
+    if not isinstance(head, Symbol) or head.name in DEFINERS:
+        return False
+    if head.name in SPECIALS or head.name in BUILTINS:
+        return False
+    return all(_defined(f) != head.name for f in forms)
 
 
 def _defined(form: Form) -> str | None:
