@@ -103,7 +103,7 @@ def test_qualified_call_of_the_same_name_is_the_other_package(tmp_path) -> None:
     assert not loaded.errors
     assert set(loaded.program.functions) == {"DEMO::PARK-ARMS", "MAIN"}
     assert [(x.name, x.shown) for x in loaded.externals] == [("PARK-ARMS", "PP-PLANS:PARK-ARMS")]
-    assert loaded.program.externals == frozenset({"PARK-ARMS"})
+    assert loaded.program.externals == {"PARK-ARMS": "pp-plans:park-arms"}
     # both read: each package has its own function, and the call goes across
     other = """
     (defpackage :cram-mobile-pick-place-plans (:nicknames :pp-plans) (:use :cl))

@@ -92,7 +92,7 @@ def test_a_branch_on_an_external_explores_both_sides(tmp_path, capsys, name: str
         assert failing and failing <= {p for r in runs for p in r.failing}
         # the counterexample names the external's decision on the path
         steps = [step for cx in data["counterexamples"] for step in cx["path"]]
-        assert any("external simulate" in str(step) for step in steps) or name == "ignored"
+        assert any("external btr:simulate" in str(step) for step in steps) or name == "ignored"
 
 
 def test_the_templates_cover_both_answers(tmp_path) -> None:
@@ -112,7 +112,7 @@ def test_a_value_the_plan_inspects_is_never_safe(tmp_path, capsys) -> None:
     assert any(r.verdict is Verdict.UNSAFE for r in runs)  # :clean leaves room 1 dirty
     assert data["verdict"] in ("unknown", "unsafe") and code in (1, 3)
     if data["verdict"] == "unknown":
-        assert any("depends on the external simulate" in r for r in data["reasons"])
+        assert any("depends on the external btr:simulate" in r for r in data["reasons"])
 
 
 def test_recursion_through_another_package_is_unknown_never_a_crash(tmp_path, capsys) -> None:

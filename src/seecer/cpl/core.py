@@ -11,6 +11,7 @@ Values held by `Const` are runtime data: int / Fraction, str, True (T), None (NI
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from fractions import Fraction
 
@@ -305,8 +306,9 @@ class Program:
 
     functions: dict[str, FunctionDef]
     globals: tuple[GlobalDef, ...] = ()
-    #: functions called but defined nowhere in the files read (see `seecer.cpl.load`)
-    externals: frozenset[str] = frozenset()
+    #: functions and globals used but defined nowhere in the files read (see
+    #: `seecer.cpl.load`): canonical name -> the name as the plan writes it
+    externals: Mapping[str, str] = field(default_factory=dict)
 
     def function(self, name: str) -> FunctionDef:
         """The function called `name` (case-insensitive)."""

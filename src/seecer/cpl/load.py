@@ -110,7 +110,8 @@ def load_plan_files(
     program = dataclasses.replace(
         program,
         globals=program.globals + tuple(expander.external_globals()),
-        externals=frozenset(e.name for e in externals) | failed_names,
+        externals={n: n.lower() for n in failed_names}
+        | {e.name: e.shown.lower() for e in externals},
     )
     loaded = Loaded(program, resolved, externals=externals, entry=entry_name)
     reach = reachable(program, entry_name) if entry_name is not None else None

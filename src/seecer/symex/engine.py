@@ -284,7 +284,7 @@ class SymbolicInterpreter(Interpreter):
         spec = find(name) if find is not None else None
         if spec is None:
             self.opaque_calls += 1
-            return externals.Opaque(name, span, self.opaque_calls)
+            return externals.Opaque(self.program.externals[name], span, self.opaque_calls)
         if spec.has_value:
             return spec.value
         args = [self.concrete(a, span) for a in args]
