@@ -200,3 +200,47 @@ def test_top_level_calls_of_externals_are_ignored_with_a_warning(tmp_path, capsy
     # a top-level call of the plan's own function is not ignored: it is not supported
     write(tmp_path, "own.lisp", "(defun init () 1)\n(init)\n")
     assert main(["check", str(tmp_path / "own.lisp")]) == 2
+
+
+VAC_ENV = str(Path(__file__).resolve().parent.parent / "examples" / "vacuum" / "vacuum_plan.e")
+
+
+def test_verify_reads_a_system_and_skips_unreachable_problems(tmp_path, capsys) -> None:
+    write(
+        tmp_path,
+        "vac.asd",
+        '(defsystem "vac" :serial t\n'
+        '  :components ((:file "package") (:file "facts") (:file "plan")))',
+    )
+    write(tmp_path, "package.lisp", "(defpackage :vac (:use :cl :cram-prolog :desig :exe))")
+    write(
+        tmp_path,
+        "facts.lisp",
+        "(in-package :vac)\n"
+        "(def-fact-group rooms ()\n  (<- (room-of ?r) (member ?r (1 2))))\n"
+        "(defun unused () (with-odd-macro (x) x))\n",
+    )
+    write(
+        tmp_path,
+        "plan.lisp",
+        "(in-package :vac)\n"
+        "(defun clean-if-dirty ()\n"
+        "  (when (perform (a motion (type detect))) (perform (an action (type clean)))))\n"
+        "(defun main ()\n"
+        "  (perform (an action (type left)))\n"
+        "  (clean-if-dirty)\n"
+        "  (perform (an action (type right)))\n"
+        "  (when (prolog:prolog '(room-of 2)) (clean-if-dirty)))\n",
+    )
+    asd = str(tmp_path / "vac.asd")
+    assert main(["check", asd]) == 2  # every function: UNUSED is not supported
+    capsys.readouterr()
+    # the query is an external: both its answers are explored, so the plan can skip room 2
+    assert main(["verify", asd, "--env", VAC_ENV, "--entry", "vac::main", "--json"]) == 1
+    captured = capsys.readouterr()
+    assert "facts.lisp:4:18: warning: unsupported form WITH-ODD-MACRO" in captured.err
+    assert "note: external function prolog:prolog" in captured.err
+    data = json.loads(captured.out)
+    assert data["verdict"] == "unsafe"
+    path = data["counterexamples"][0]["path"]
+    assert any(step["outcome"] == "external prolog:prolog: false" for step in path)

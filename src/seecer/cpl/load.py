@@ -36,7 +36,7 @@ from seecer.dec.syntax import Span
 
 #: Top-level forms read as declarations and not expanded (prolog facts: a query is an
 #: external call wherever a plan makes one).
-DECLARATIONS = frozenset({"DEF-FACT-GROUP"})
+DECLARATIONS = frozenset({"DEF-FACT-GROUP", "<-"})
 #: Prefixes of names taken for macros, never for external functions.
 MACRO_PREFIXES = ("WITH-", "DO-", "DEF")
 #: The most top-level forms set aside before giving up.
