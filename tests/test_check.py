@@ -244,3 +244,12 @@ def test_verify_reads_a_system_and_skips_unreachable_problems(tmp_path, capsys) 
     assert data["verdict"] == "unsafe"
     path = data["counterexamples"][0]["path"]
     assert any(step["outcome"] == "external prolog:prolog: false" for step in path)
+
+
+def test_an_entry_that_is_defined_nowhere_is_an_error(tmp_path, capsys) -> None:
+    plan = write(tmp_path, "p.lisp", "(defun main () (with-x 1))\n(defun other () 1)")
+    assert main(["check", str(plan), "--entry", "nosuch"]) == 2
+    out = capsys.readouterr().out.splitlines()
+    assert out[0] == "seecer: error: the plan has no function nosuch (use --entry)"
+    assert out[1].startswith(f"{plan}:1:16: warning: unsupported form WITH-X")
+    assert out[1].endswith("(not reachable from the entry)")

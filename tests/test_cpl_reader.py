@@ -224,3 +224,8 @@ def test_quoted_alist_of_dotted_pairs_runs() -> None:
     assert trace.result == ("Red", Keyword("SPOON"), 2, True)
     with pytest.raises(CplError, match="a dotted list is not a form"):
         expand_program(read_text("(defun f () (a . b))", "t"))
+
+
+def test_empty_feature_expressions() -> None:
+    # `#+(or)` is never true, `#-(and)` never false: the usual way to comment a form out
+    assert show(one("(a #+(or) b #-(and) c #+(and) d #-(or) e)")) == "(A D E)"

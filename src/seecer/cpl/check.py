@@ -39,10 +39,9 @@ def check(
     out = out or sys.stdout
     err = err or sys.stderr
     loaded = load_plan_files(paths, features, entry, strict)
-    if entry is not None and loaded.entry not in loaded.program.functions:
-        failed = {e.span for e in loaded.errors}
-        if not failed:
-            loaded.errors.append(CplError(f"the plan has no function {entry} (use --entry)"))
+    known = loaded.entry in loaded.program.functions or loaded.entry in loaded.failed
+    if entry is not None and not known:
+        loaded.errors.append(CplError(f"the plan has no function {entry} (use --entry)"))
     ok = not loaded.errors
     if as_json:
         for w in loaded.warnings:

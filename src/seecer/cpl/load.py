@@ -65,6 +65,7 @@ class Loaded:
     functions: int = 0  # definitions of functions in the files read
     supported: int = 0  # of those, the ones that expand
     entry: str | None = None  # the entry's canonical name, if one was given
+    failed: set[str] = field(default_factory=set)  # names whose definitions do not expand
 
 
 def load_plan_files(
@@ -113,7 +114,7 @@ def load_plan_files(
         externals={n: n.lower() for n in failed_names}
         | {e.name: e.shown.lower() for e in externals},
     )
-    loaded = Loaded(program, resolved, externals=externals, entry=entry_name)
+    loaded = Loaded(program, resolved, externals=externals, entry=entry_name, failed=failed_names)
     reach = reachable(program, entry_name) if entry_name is not None else None
     ignored_spans = {w.span for w in ignored}
     loaded.warnings.extend(ignored)
