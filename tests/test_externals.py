@@ -41,6 +41,11 @@ TEMPLATES = {
     "two-calls": "(go-left) (when @ (clean-if-dirty)) (go-right) (when @ (clean-if-dirty))",
     "ignored": "@ (go-left) (clean-if-dirty) (go-right) (list @ (clean-if-dirty))",
     "skips-the-work": "(go-left) (unless @ (clean-if-dirty)) (go-right) (clean-if-dirty)",
+    # kept in a list and taken out again: list functions do not look at the elements
+    "inside-a-list": (
+        "(let ((l (list 1 @))) (go-left) (when (second l) (clean))"
+        " (go-right) (unless (null (rest l)) (clean-if-dirty)))"
+    ),
     # a pure branch that could be merged into one value: the external's side may be NIL
     "merged-branch": (
         "(go-left) (let ((v (if (exe:perform (desig:a motion (type detect))) :dirty @)))"

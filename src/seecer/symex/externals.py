@@ -22,6 +22,12 @@ from seecer.dec.syntax import Span
 
 #: Built-ins that only build data: an opaque argument is just stored.
 CONSTRUCTORS = frozenset({"LIST", "LIST*", "CONS", "IDENTITY", "VECTOR"})
+#: Built-ins that take lists apart without looking at their elements: an opaque value
+#: inside a list argument is passed on; only an argument that is itself opaque matters.
+STRUCTURAL = frozenset(
+    {"CAR", "CDR", "FIRST", "SECOND", "THIRD", "REST", "LAST", "NTH", "LENGTH", "REVERSE"}
+    | {"APPEND", "ENDP", "NULL", "LISTP", "CONSP"}
+)
 
 
 @dataclass(frozen=True)
@@ -76,6 +82,8 @@ def check_native_args(name: str, args: list[Any], span: Span | None) -> None:
     if name in CONSTRUCTORS:
         return
     for arg in args:
-        found = find_opaque(arg)
+        found = arg if isinstance(arg, Opaque) else None
+        if name not in STRUCTURAL:
+            found = find_opaque(arg)
         if found is not None:
             raise cut(found, f"its value is given to {name.lower()}", span)
