@@ -150,7 +150,7 @@ def _verify(args: argparse.Namespace) -> int:
     from seecer.dec.reasoner import load_domain
     from seecer.report.shared_json import verify_json
     from seecer.verify.binding import Binding
-    from seecer.verify.plan import PlanOptions, PlanVerifier, load_plan
+    from seecer.verify.plan import PlanOptions, PlanVerifier
     from seecer.verify.plan_report import text_report
 
     inputs: dict[str, str] = {}
@@ -159,7 +159,10 @@ def _verify(args: argparse.Namespace) -> int:
         if not sep or not name or not spec:
             raise SeecerError(f"--input {item!r}: write NAME=SORT or NAME=VALUE")
         inputs[name] = spec
-    program = load_plan(args.plan)
+    from seecer.cpl.check import load_for_verify, plan_features
+
+    features = plan_features(args.feature, args.no_feature)
+    program, entry, externals = load_for_verify(args.plan, args.entry, features, args.strict)
     dom = load_domain(args.env, args.include)
     if "time" in dom.range_spans:
         print(
@@ -168,7 +171,7 @@ def _verify(args: argparse.Namespace) -> int:
             file=sys.stderr,
         )
     options = PlanOptions(
-        entry=args.entry,
+        entry=entry,
         inputs=inputs,
         only=args.only or None,
         all=args.all,
@@ -188,8 +191,14 @@ def _verify(args: argparse.Namespace) -> int:
             binding_path = beside
             print(f"note: using the binding {os.path.relpath(beside)}", file=sys.stderr)
     binding = Binding.load(binding_path)
-    _lint(args.plan, dom, binding)
+    for plan_file in args.plan:
+        if not plan_file.endswith(".asd"):
+            _lint(plan_file, dom, binding)
     verifier = PlanVerifier(program, dom, binding, options, domain_path=args.env)
+    if binding.externals:
+        from seecer.verify.externals import match
+
+        verifier.external_specs = match(binding.externals, externals, str(binding_path))
     result = _run_with_progress(verifier)
     if result.inconsistency is not None:
         data = {"verdict": "inconsistent", "inconsistency": result.inconsistency}
@@ -200,7 +209,7 @@ def _verify(args: argparse.Namespace) -> int:
 
         raise SeecerError(plan_inconsistency_message(result.inconsistency))
     code = result.verdict.exit_code
-    if _reports(args, lambda: _views().from_plan(result, args.plan, args.env), code):
+    if _reports(args, lambda: _views().from_plan(result, args.plan[0], args.env), code):
         pass
     elif args.json:
         print(json.dumps(verify_json(result), indent=2))
@@ -356,9 +365,16 @@ def build_parser() -> argparse.ArgumentParser:
         "and its safety/goal properties. Exit codes: 0 Safe, 1 Unsafe, 2 bad input or an "
         "environment inconsistent with the plan, 3 Unknown (a limit was hit).",
     )
-    ver.add_argument("plan", help="the plan (.lisp)")
+    ver.add_argument(
+        "plan", nargs="+", help="the plan: .lisp files read in order, or an ASDF system (.asd)"
+    )
     ver.add_argument("--env", required=True, help="the environment (.e) with the properties")
-    ver.add_argument("--entry", default="main", help="entry function (default: main)")
+    ver.add_argument(
+        "--entry",
+        default="main",
+        help="entry function, pkg::name where needed (default: main, in the last package)",
+    )
+    _add_plan_reading(ver)
     ver.add_argument(
         "--input",
         action="append",
@@ -401,7 +417,44 @@ def build_parser() -> argparse.ArgumentParser:
     )
     _add_html(ver)
     ver.set_defaults(func=_verify)
+    chk = sub.add_parser(
+        "check",
+        help="read, expand and check CPL plan files without an environment",
+        description="List every problem of the plan files (file:line:col: message), then "
+        "the externals (functions and globals defined in no file read), then a summary. "
+        "Exit codes: 0 the code reachable from the entry (every function, without --entry) "
+        "is supported, 2 otherwise.",
+    )
+    chk.add_argument("plan", nargs="+", help=".lisp files read in order, or a system .asd")
+    chk.add_argument("--entry", default=None, help="check only what this function reaches")
+    chk.add_argument("--json", action="store_true", help="print one JSON object")
+    _add_plan_reading(chk)
+    chk.set_defaults(func=_check)
     return parser
+
+
+def _add_plan_reading(parser: argparse.ArgumentParser) -> None:
+    """The flags of reading plan code: features for `#+`/`#-`, and --strict."""
+    parser.add_argument(
+        "--feature",
+        action="append",
+        default=[],
+        metavar="NAME",
+        help="add a feature for #+/#- (default: those of SBCL on Linux; repeatable)",
+    )
+    parser.add_argument(
+        "--no-feature", action="append", default=[], metavar="NAME", help="remove a feature"
+    )
+    parser.add_argument(
+        "--strict", action="store_true", help="externals (functions defined nowhere) are errors"
+    )
+
+
+def _check(args: argparse.Namespace) -> int:
+    from seecer.cpl.check import check, plan_features
+
+    features = plan_features(args.feature, args.no_feature)
+    return check(args.plan, args.entry, features, args.strict, args.json)
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -219,6 +219,8 @@ class Expander:
             return c.VarRef(self.variable(form, scope), form.span)
         if not form.items:
             return c.Const(None, form.span)
+        if form.tail is not None:
+            raise error(f"a dotted list is not a form: {show(form)}", form)
         head = form.items[0]
         if isinstance(head, Symbol):
             special = SPECIALS.get(head.name)
@@ -237,6 +239,10 @@ class Expander:
         """A call of a named function, arity-checked."""
         self.check_arity(head, len(args), form)
         return c.Call(head.name, self.exprs(args, scope), form.span)
+
+    def unknown_function(self, name: Symbol, form: Form) -> None:
+        """`#'name` of a function defined nowhere (an error here; see `seecer.cpl.load`)."""
+        raise error(f"unknown function {name.name}", form)
 
     def check_arity(self, head: Symbol, n: int, form: Form) -> None:
         """Raise unless `head` names a known function that accepts `n` arguments."""

@@ -82,6 +82,8 @@ def _qq(ex: Expander, form: Form, scope: Scope) -> c.Expr:
         raise error("',@' is not inside a list", form)
     if head == QUASIQUOTE:
         raise error("nested backquote is not supported", form)
+    if form.tail is not None:
+        raise error("a dotted list with ',' inside a backquote is not supported", form)
     segments: list[c.Expr] = []
     group: list[c.Expr] = []
     for item in form.items:
@@ -113,7 +115,7 @@ def _function(ex: Expander, form: SList, scope: Scope) -> c.Expr:
         return ex.expr(arg, scope)
     name = symbol(arg, "a function name")
     if name.name not in ex.functions and name.name not in BUILTINS:
-        raise error(f"unknown function {name.name}", arg)
+        ex.unknown_function(name, arg)
     return c.FunctionRef(name.name, form.span)
 
 

@@ -21,7 +21,7 @@ from seecer.cpl.errors import StepLimit
 from seecer.cpl.interp import Env, Interpreter, Performed
 from seecer.cpl.values import DesignatorValue, Pose, Vec3
 from seecer.dec.syntax import Span
-from seecer.symex import merge
+from seecer.symex import externals, merge
 from seecer.symex.values import (
     FALSE,
     TRUE,
@@ -130,12 +130,15 @@ class SymbolicInterpreter(Interpreter):
         # shared by every run of a search (runs replay the same computations).
         self.cache: dict = cache if cache is not None else {}
         self.speculating = 0  # inside a branch evaluated for merging: no decisions
+        self.opaque_calls = 0  # calls of externals so far in this run (numbers their values)
         self.merge_branches = True
 
     # ------------------------------------------------------------ concretization
 
     def concrete(self, value: Any, span: Span | None) -> Any:
         """A concrete value: symbolic parts are decided by the oracle (deeply)."""
+        if isinstance(value, externals.Opaque):
+            raise externals.cut(value, "its value is needed", span)
         if self.speculating and is_symbolic(value):
             raise merge.Unmergeable()
         if isinstance(value, SymBool):
@@ -166,6 +169,13 @@ class SymbolicInterpreter(Interpreter):
         return value
 
     def _truthy(self, value: Any, span: Span | None) -> bool:
+        if isinstance(value, externals.Opaque):
+            if self.speculating:
+                raise merge.Unmergeable()
+            branch = getattr(self.oracle, "branch_external", None)
+            if branch is None:
+                raise externals.cut(value, "the plan branches on it", span)
+            return branch(value, span)
         if self.speculating and is_symbolic(value):
             raise merge.Unmergeable()
         if isinstance(value, SymBool):
@@ -209,6 +219,8 @@ class SymbolicInterpreter(Interpreter):
         try:
             then_value = self.eval(e.then, env)
             else_value = self.eval(e.else_, env)
+            if externals.find_opaque((then_value, else_value)) is not None:
+                return _MISS  # an external's value may be NIL: never an option of a merge
             return _value_of(merge.merged(test, then_value, else_value), "(if ...)")
         except StepLimit:
             raise
@@ -225,7 +237,12 @@ class SymbolicInterpreter(Interpreter):
 
     def apply(self, fn: Any, args: list[Any], span: Span | None) -> Any:
         name = fn.name if hasattr(fn, "name") and not isinstance(fn, str) else fn
+        if isinstance(name, str) and name in self.program.externals:
+            return self._external(name, args, span)
+        if isinstance(fn, externals.Opaque):
+            raise externals.cut(fn, "it is called as a function", span)
         if isinstance(name, str) and name not in self.program.functions:
+            externals.check_native_args(name, args, span)
             symbolic = any(is_symbolic(a) or _nested_symbolic(a) for a in args)
             if symbolic:
                 key = (name, tuple(args))
@@ -261,7 +278,37 @@ class SymbolicInterpreter(Interpreter):
             return self._call_native(fn, name, args, span)
         return super().apply(fn, args, span)
 
+    def _external(self, name: str, args: list[Any], span: Span | None) -> Any:
+        """A call of an external: the binding's override, else an opaque value."""
+        find = getattr(self.sym_world, "external_spec", None)
+        spec = find(name) if find is not None else None
+        if spec is None:
+            self.opaque_calls += 1
+            return externals.Opaque(self.program.externals[name], span, self.opaque_calls)
+        if spec.has_value:
+            return spec.value
+        args = [self.concrete(a, span) for a in args]
+        result = self.sym_world.external_call(spec, args, span)  # type: ignore[attr-defined]
+        if isinstance(result, DesignatorValue):  # an event: performed here
+            return self.eval(c.Perform(c.Const(result, span), span), Env())  # type: ignore[arg-type]
+        return result
+
+    def _pin_externals(self, desig: Any, span: Span | None) -> Any:
+        """An external's value as a property of a performed designator: the world lets it
+        range over the sort of the event argument it fills (a choice on the path)."""
+        choose = getattr(self.sym_world, "choose_external_value", None)
+        if choose is None or not isinstance(desig, DesignatorValue):
+            return desig
+        if not any(isinstance(v, externals.Opaque) for _, v in desig.props):
+            return desig
+        props = tuple(
+            (k, choose(desig, k, v, span) if isinstance(v, externals.Opaque) else v)
+            for k, v in desig.props
+        )
+        return DesignatorValue(desig.kind, props)
+
     def _call_native(self, fn: Any, name: str, args: list[Any], span: Span | None) -> Any:
+        externals.check_native_args(name, args, span)
         value = self.sym_world.call_function(name, args, span)
         if value is not NOT_HANDLED:
             return value
@@ -421,7 +468,7 @@ class SymbolicInterpreter(Interpreter):
         return _choice(options, "(remove ...)")
 
     def _perform(self, e: c.Perform, env: Env) -> Any:
-        desig = self.eval(e.designator, env)
+        desig = self._pin_externals(self.eval(e.designator, env), e.span)
         leaves = _leaves(desig) if self.merge_branches else []
         if leaves:
             options = _designator_options(desig, leaves)

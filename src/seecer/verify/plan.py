@@ -27,6 +27,7 @@ from seecer.dec.model import DecModel
 from seecer.dec.session import Session
 from seecer.errors import SeecerError
 from seecer.symex.engine import NOT_HANDLED, SymbolicInterpreter
+from seecer.symex.externals import ExternalCut
 from seecer.symex.knowledge import Knowledge
 from seecer.symex.search import (
     Decider,
@@ -394,6 +395,10 @@ class PlanVerifier:
             self._ensure_consistent()
         except _Stop as stop:
             return stop.end, stop.detail
+        except ExternalCut as exc:
+            if exc.message not in self.reasons:
+                self.reasons.append(exc.message)
+            return PathEnd.CUT, None
         except StepLimit as exc:
             self.reasons.append(f"a path exceeded --max-steps ({exc.message})")
             return PathEnd.CUT, None
@@ -706,6 +711,19 @@ class PlanVerifier:
         self._decided[value.negate().expr] = not chosen
         return chosen
 
+    def branch_external(self, value: Any, span) -> bool:
+        """A branch on an external's value: both sides, no condition on the environment
+        (the external may return anything); decided once per value and path."""
+        key = ("external", value.serial)
+        memo = self._decided.get(key)
+        if memo is not None:
+            return memo
+        self._commit()
+        label = f"external {value.name.lower()}"
+        i = self.decider.choose(label, [True, False], _always, span, lambda o: f"{o}".lower())
+        self._decided[key] = (True, False)[i]
+        return (True, False)[i]
+
     def choose(self, value: SymChoice, span) -> Any:
         memo = self._chosen.get(value)
         if memo is not None:
@@ -812,6 +830,51 @@ class PlanVerifier:
         s = self.session
         self.replay.op(("assume", cond.expr), lambda: s.add(cond.build(s)))
 
+    external_specs: dict = {}  # canonical external name -> ExternalSpec (the binding's)
+
+    def external_spec(self, name: str) -> Any:
+        return self.external_specs.get(name)
+
+    def external_call(self, spec: Any, args: list[Any], span) -> Any:
+        """A `[externals]` override that reads a DEC function or performs an event."""
+        from seecer.cpl.forms import Keyword
+        from seecer.cpl.values import DesignatorValue
+        from seecer.verify.binding import FunctionBinding, kebab
+
+        what = f"external {spec.key}"
+        try:
+            if spec.dec is not None:
+                return self.mapper.call_function(FunctionBinding(spec.dec, spec.scale), args, what)
+            sym = self.dom.symbols.get(spec.event)
+            if sym is None or sym.sort != "event" or len(args) != len(sym.arg_sorts):
+                n = len(sym.arg_sorts) if sym is not None else 0
+                raise SeecerError(f"{what}: no event {spec.event} of {len(args)} arguments ({n})")
+            keys = self.mapper.binding.events.get(spec.event) or list(sym.arg_sorts)
+            props = [("TYPE", Keyword(kebab(spec.event)))]
+            props += [(k.upper(), a) for k, a in zip(keys, args, strict=False)]
+            return DesignatorValue("action", tuple(props))
+        except SeecerError as exc:
+            raise SeecerError(exc.message, span) from None
+
+    def choose_external_value(self, desig: Any, key: str, value: Any, span) -> Any:
+        """An external's value as the property `key` of a performed designator: any
+        constant of the sort of the event argument it fills, chosen on the path (the
+        same value of the same call everywhere on it)."""
+        from seecer.symex.externals import cut
+
+        sort = self.mapper.argument_sort(desig.to_plain(), key.lower())
+        if sort is None or not self.dom.domain(sort):
+            raise cut(value, f"it is the designator property {key.lower()}", span)
+        memo_key = ("external value", value.serial, sort)
+        if memo_key in self._decided:
+            return self._decided[memo_key]
+        self._commit()
+        options = [self.mapper.to_plan(v) for v in self.dom.domain(sort)]
+        label = f"external {value.name.lower()} as {key.lower()}"
+        i = self.decider.choose(label, options, _always, span, _show_plan_value)
+        self._decided[memo_key] = options[i]
+        return options[i]
+
     def call_function(self, name: str, args: list[Any], span) -> Any:
         fb = self.mapper.function_for(name)
         if fb is None:
@@ -885,6 +948,15 @@ class _World:
     def call_function(self, name: str, args: list[Any], span) -> Any:
         return self.v.call_function(name, args, span)
 
+    def external_spec(self, name: str) -> Any:
+        return self.v.external_spec(name)
+
+    def choose_external_value(self, desig: Any, key: str, value: Any, span) -> Any:
+        return self.v.choose_external_value(desig, key, value, span)
+
+    def external_call(self, spec: Any, args: list[Any], span) -> Any:
+        return self.v.external_call(spec, args, span)
+
     def perform_options(self, options: list, step: int, span) -> Any:
         return self.v.perform_options(options, step, span)
 
@@ -898,6 +970,9 @@ class _Oracle:
 
     def choose(self, value: SymChoice, span) -> Any:
         return self.v.choose(value, span)
+
+    def branch_external(self, value: Any, span) -> bool:
+        return self.v.branch_external(value, span)
 
 
 def load_plan(path: str):
