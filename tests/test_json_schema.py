@@ -42,7 +42,10 @@ def run_json(capsys, argv: list[str]) -> tuple[int, dict]:
 
 
 def stable(data: dict) -> dict:
-    return {k: v for k, v in data.items() if k not in VOLATILE}
+    """The output without timings, and with seecer's own files named relative to the
+    checkout (the built-in foundations are read from wherever seecer is installed)."""
+    text = json.dumps({k: v for k, v in data.items() if k not in VOLATILE})
+    return json.loads(text.replace(str(ROOT) + "/", ""))
 
 
 @pytest.mark.parametrize("command", sorted(CASES))
