@@ -239,7 +239,7 @@ def test_surface_forms_evaluate_like_lisp() -> None:
         3,
         Fraction(1, 2),
         Fraction(3, 10),
-        ':X-"y"',
+        'X-"y"',  # ~a prints a keyword without its colon, as Common Lisp does
     )
 
 

@@ -75,25 +75,56 @@ class Let:
 
 
 @dataclass(frozen=True)
+class Signature:
+    """What a full lambda list (`&key`, supplied-p, ...) accepts, for arity checks.
+
+    Such a lambda list is lowered to required parameters plus a hidden `&rest` list
+    that the body's prologue takes apart (`seecer.cpl.lambdalist`); this records the
+    surface shape the hidden list hides.  `keys` is None without `&key`.
+    """
+
+    positional: int
+    rest: bool = False
+    keys: tuple[str, ...] | None = None
+    allow_other_keys: bool = False
+
+
+@dataclass(frozen=True)
 class Params:
-    """A lambda list: required names, `&optional` (name, default) pairs, `&rest` name."""
+    """A lambda list: required names, `&optional` (name, default) pairs, `&rest` name.
+
+    `signature`, when set, is the surface lambda list behind a hidden `&rest`."""
 
     required: tuple[str, ...] = ()
     optional: tuple[tuple[str, Expr], ...] = ()
     rest: str | None = None
+    signature: Signature | None = None
 
     def accepts(self, n: int) -> bool:
         """Whether a call with `n` arguments fits this lambda list."""
         if n < len(self.required):
             return False
+        sig = self.signature
+        if sig is not None:
+            if sig.rest:
+                return True
+            if sig.keys is not None:
+                return n <= sig.positional or (n - sig.positional) % 2 == 0
+            return n <= sig.positional
         return self.rest is not None or n <= len(self.required) + len(self.optional)
 
     def describe(self) -> str:
         """`2`, `1 to 3` or `at least 1` arguments."""
         low = len(self.required)
-        if self.rest is not None:
+        sig = self.signature
+        if sig is not None:
+            if sig.keys is not None and not sig.rest:
+                return f"{low} to {sig.positional} positional and keyword"
+            high = None if sig.rest else sig.positional
+        else:
+            high = None if self.rest is not None else low + len(self.optional)
+        if high is None:
             return f"at least {low}"
-        high = low + len(self.optional)
         return str(low) if low == high else f"{low} to {high}"
 
 
@@ -250,6 +281,40 @@ class Print:
     span: Span = field(default=NO_SPAN, compare=False)
 
 
+@dataclass(frozen=True)
+class Apply:
+    """`(apply fn a ... list)`: call a function value; the last argument is spread."""
+
+    fn: Expr
+    args: tuple[Expr, ...]
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
+class Values:
+    """`(values-list expr)`: the items of a list as multiple values (primary: the first)."""
+
+    expr: Expr
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
+class MultipleValueList:
+    """`(multiple-value-list expr)`: every value `expr` returns, as a list."""
+
+    expr: Expr
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
+class UnwindProtect:
+    """Run `body`, then `cleanup` however the body is left (value, return, failure)."""
+
+    body: Expr
+    cleanup: Expr
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
 Expr = (
     Const
     | VarRef
@@ -273,6 +338,10 @@ Expr = (
     | Retry
     | Fail
     | Print
+    | Apply
+    | Values
+    | MultipleValueList
+    | UnwindProtect
 )
 
 NIL = Const(None)

@@ -8,12 +8,14 @@ Everything that can be found before running is found here and raised as a locate
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
 
 from seecer.cpl import core as c
+from seecer.cpl import lambdalist
 from seecer.cpl.builtins import BUILTINS, arity_text
 from seecer.cpl.forms import Form, Keyword, Number, SList, String, Symbol, head_name, show
-from seecer.cpl.lowering import error, nargs, seq, slist, symbol
+from seecer.cpl.lambdalist import LambdaList
+from seecer.cpl.language import LangState, normalize
+from seecer.cpl.lowering import error, let, nargs, seq, symbol
 from seecer.cpl.scope import Scope
 from seecer.cpl.specials import SPECIALS
 
@@ -36,23 +38,6 @@ def expand_expr(form: Form, variables: Sequence[str] = ()) -> c.Expr:
     return ex.expr(form, scope)
 
 
-@dataclass(frozen=True)
-class _RawParams:
-    """A parsed lambda list whose defaults are not yet expanded."""
-
-    required: tuple[Symbol, ...]
-    optional: tuple[tuple[Symbol, Form | None], ...]
-    rest: Symbol | None
-
-    def arity(self) -> c.Params:
-        """Only the shape, for arity checks (defaults are placeholders)."""
-        return c.Params(
-            tuple(s.name for s in self.required),
-            tuple((s.name, c.NIL) for s, _ in self.optional),
-            self.rest.name if self.rest else None,
-        )
-
-
 class Expander:
     """Expands the forms of one program; holds the names defined at top level."""
 
@@ -61,6 +46,7 @@ class Expander:
         self.functions: dict[str, c.Params] = {}
         self.globals: set[str] = set()
         self._counter = 0
+        self.lang = LangState()
 
     # ------------------------------------------------------------ names
     def fresh(self, base: str) -> str:
@@ -87,7 +73,8 @@ class Expander:
     # ------------------------------------------------------------ top level
     def program(self) -> c.Program:
         """Collect names first (so calls may precede definitions), then expand bodies."""
-        raw: dict[str, tuple[SList, _RawParams]] = {}
+        self.forms = normalize(self, self.forms)
+        raw: dict[str, tuple[SList, LambdaList]] = {}
         for form in self.forms:
             name = head_name(form)
             if not isinstance(form, SList) or name is None:
@@ -117,7 +104,7 @@ class Expander:
                 globals_.append(c.GlobalDef(gname, init, kind, form.span))
         return c.Program(functions, tuple(globals_))
 
-    def _declare_function(self, form: SList) -> tuple[str, _RawParams]:
+    def _declare_function(self, form: SList) -> tuple[str, LambdaList]:
         args = nargs(form, 2, None)
         name = symbol(args[0], "a function name")
         if name.name in self.functions:
@@ -125,75 +112,24 @@ class Expander:
         if name.name in BUILTINS or name.name in SPECIALS:
             raise error(f"cannot redefine the builtin {name.name}", name)
         params = self.lambda_list(args[1])
-        self.functions[name.name] = params.arity()
+        self.functions[name.name] = lambdalist.arity(params)
         return name.name, params
 
-    def _function(self, form: SList, name: str, raw: _RawParams) -> c.FunctionDef:
+    def _function(self, form: SList, name: str, raw: LambdaList) -> c.FunctionDef:
         body_forms = list(form.items[3:])
         doc = None
         if len(body_forms) > 1 and isinstance(body_forms[0], String):
             doc = body_forms[0].value
             body_forms.pop(0)
-        params, scope = self.params(raw, Scope().with_block(name))
-        body = c.Block(name, self.body(body_forms, scope, form), form.span)
+        params, scope, prologue = lambdalist.lower(self, raw, Scope().with_block(name), name)
+        body = c.Block(
+            name, let(prologue, self.body(body_forms, scope, form), form.span), form.span
+        )
         return c.FunctionDef(name, params, body, doc, form.span)
 
-    def lambda_list(self, form: Form) -> _RawParams:
-        if isinstance(form, Symbol) and form.name == "NIL":
-            return _RawParams((), (), None)
-        items = slist(form, "a lambda list").items
-        required: list[Symbol] = []
-        optional: list[tuple[Symbol, Form | None]] = []
-        rest: Symbol | None = None
-        mode = "required"
-        for i, item in enumerate(items):
-            name = item.name if isinstance(item, Symbol) else None
-            if (
-                name in ("&OPTIONAL", "&REST", "&BODY")
-                and mode == "required"
-                or (name in ("&REST", "&BODY") and mode == "optional")
-            ):
-                mode = "optional" if name == "&OPTIONAL" else "rest"
-                continue
-            if name is not None and name.startswith("&"):
-                raise error(f"lambda-list keyword {name} is not supported", item)
-            if mode == "required":
-                required.append(symbol(item, "a parameter name"))
-            elif mode == "optional":
-                if isinstance(item, SList):
-                    if not 1 <= len(item.items) <= 2:
-                        raise error("&optional parameter must be (name default)", item)
-                    default = item.items[1] if len(item.items) == 2 else None
-                    optional.append((symbol(item.items[0], "a parameter name"), default))
-                else:
-                    optional.append((symbol(item, "a parameter name"), None))
-            else:
-                if rest is not None or i != len(items) - 1:
-                    raise error("&rest takes exactly one parameter, at the end", item)
-                rest = symbol(item, "a parameter name")
-        if mode == "rest" and rest is None:
-            raise error("&rest needs a parameter name", form)
-        names = [s.name for s in required] + [s.name for s, _ in optional]
-        names += [rest.name] if rest else []
-        if len(set(names)) != len(names):
-            raise error("duplicate parameter name", form)
-        return _RawParams(tuple(required), tuple(optional), rest)
-
-    def params(self, raw: _RawParams, scope: Scope) -> tuple[c.Params, Scope]:
-        """Bind the parameters in order; defaults see the parameters before them."""
-        required = []
-        for sym in raw.required:
-            name, scope = self.bind(scope, sym)
-            required.append(name)
-        optional = []
-        for sym, default in raw.optional:
-            value = self.expr(default, scope) if default is not None else c.NIL
-            name, scope = self.bind(scope, sym)
-            optional.append((name, value))
-        rest = None
-        if raw.rest is not None:
-            rest, scope = self.bind(scope, raw.rest)
-        return c.Params(tuple(required), tuple(optional), rest), scope
+    def lambda_list(self, form: Form) -> LambdaList:
+        """An ordinary lambda list (`seecer.cpl.lambdalist`)."""
+        return lambdalist.parse(form, "function")
 
     # ------------------------------------------------------------ expressions
     def body(self, forms: Sequence[Form], scope: Scope, where: Form) -> c.Expr:
@@ -221,6 +157,9 @@ class Expander:
             return c.Const(None, form.span)
         head = form.items[0]
         if isinstance(head, Symbol):
+            hooked = self.lang.head(self, head, form, scope)  # local functions, macros
+            if hooked is not None:
+                return hooked
             special = SPECIALS.get(head.name)
             if special is not None:
                 return special(self, form, scope)
@@ -236,6 +175,7 @@ class Expander:
     def call(self, head: Symbol, args: Sequence[Form], scope: Scope, form: Form) -> c.Expr:
         """A call of a named function, arity-checked."""
         self.check_arity(head, len(args), form)
+        lambdalist.check_keywords(head.name, self.functions.get(head.name), args, form)
         return c.Call(head.name, self.exprs(args, scope), form.span)
 
     def check_arity(self, head: Symbol, n: int, form: Form) -> None:

@@ -16,6 +16,7 @@ from typing import Any, Protocol
 from seecer.cpl import core as c
 from seecer.cpl.errors import CplError, StepLimit
 from seecer.cpl.forms import Keyword, Symbol
+from seecer.cpl.mvalues import values_of
 from seecer.cpl.natives import NATIVES, NativeError, lisp_list, truthy
 from seecer.cpl.values import (
     DesignatorValue,
@@ -100,9 +101,10 @@ class Env:
 
 
 class _Return(Exception):
-    def __init__(self, token: object, value: Any) -> None:
+    def __init__(self, token: object, value: Any, values: tuple | None = None) -> None:
         self.token = token
         self.value = value
+        self.values = (value,) if values is None else values
 
 
 class _Retry(Exception):
@@ -154,6 +156,10 @@ class Interpreter:
             c.Retry: self._retry,
             c.Fail: self._fail,
             c.Print: self._print,
+            c.Apply: self._apply,
+            c.Values: lambda e, env: (self.values_of(e, env) or (None,))[0],
+            c.MultipleValueList: lambda e, env: lisp_list(self.values_of(e.expr, env)),
+            c.UnwindProtect: self._unwind_protect,
         }
 
     def run(self, entry: str, args: Sequence[Any]) -> Trace:
@@ -203,6 +209,43 @@ class Interpreter:
         branch = e.then if truthy(self.eval(e.test, env)) else e.else_
         return self.eval(branch, env)
 
+    def concrete(self, value: Any, span: Span | None) -> Any:
+        """The value itself (the symbolic interpreter decides symbolic parts here)."""
+        return value
+
+    def _truthy(self, value: Any, span: Span | None) -> bool:
+        """Whether a test value is true (the symbolic interpreter may split here)."""
+        return truthy(value)
+
+    def values_of(self, e: c.Expr, env: Env) -> tuple:
+        """Every value `e` returns (`values` reaches its caller through the tail
+        positions: progn, let, if, block and return-from, function bodies)."""
+        return values_of(self, e, env)
+
+    def _apply(self, e: c.Apply, env: Env) -> Any:
+        fn, args = self.apply_args(e, env)
+        return self.apply(fn, args, e.span)
+
+    def apply_args(self, e: c.Apply, env: Env) -> tuple[Any, list[Any]]:
+        """The function and the spread argument list of an `Apply`."""
+        fn = self.eval(e.fn, env)
+        args = [self.eval(a, env) for a in e.args]
+        spread = self.concrete(args.pop(), e.span) if args else None
+        if spread is not None and not isinstance(spread, tuple):
+            raise CplError(f"APPLY: the last argument is not a list: {lisp_text(spread)}", e.span)
+        return fn, args + list(spread or ())
+
+    def _unwind_protect(self, e: c.UnwindProtect, env: Env) -> Any:
+        # Only exits of the plan language run the cleanup: a step limit, or the
+        # search abandoning a path, leaves nothing to clean up.
+        try:
+            value = self.eval(e.body, env)
+        except (_Return, _Retry, CplFailure):
+            self.eval(e.cleanup, env)
+            raise
+        self.eval(e.cleanup, env)
+        return value
+
     def _let(self, e: c.Let, env: Env) -> Any:
         inner = Env(env)
         for name, init in e.bindings:
@@ -221,11 +264,11 @@ class Interpreter:
             raise
 
     def _return_from(self, e: c.ReturnFrom, env: Env) -> Any:
-        value = self.eval(e.value, env)
+        values = self.values_of(e.value, env)
         frame = env.find(_block_key(e.name))
         if frame is None:
             raise CplError(f"no block {e.name or 'NIL'} to return from", e.span)
-        raise _Return(frame.vars[_block_key(e.name)], value)
+        raise _Return(frame.vars[_block_key(e.name)], values[0] if values else None, values)
 
     def _loop(self, e: c.Loop, env: Env) -> Any:
         while truthy(self.eval(e.test, env)):
@@ -266,6 +309,12 @@ class Interpreter:
         args: list[Any],
         span: Span | None,
     ) -> Any:
+        return self.eval(body, self.frame(name, params, env, args, span))
+
+    def frame(
+        self, name: str, params: c.Params, env: Env, args: list[Any], span: Span | None
+    ) -> Env:
+        """The frame of a call: parameters bound to the arguments (defaults evaluated)."""
         if not params.accepts(len(args)):
             raise CplError(f"{name} expects {params.describe()} arguments, got {len(args)}", span)
         frame = Env(env)
@@ -276,7 +325,7 @@ class Interpreter:
             frame.vars[pname] = rest.pop(0) if rest else self.eval(default, frame)
         if params.rest is not None:
             frame.vars[params.rest] = lisp_list(rest)
-        return self.eval(body, frame)
+        return frame
 
     # ------------------------------------------------------------ plans
     def _designator(self, e: c.Designator, env: Env) -> DesignatorValue:

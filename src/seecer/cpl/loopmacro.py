@@ -44,6 +44,9 @@ MAIN = {
     "RETURN",
     "INITIALLY",
     "FINALLY",
+    "THEREIS",
+    "ALWAYS",
+    "NEVER",
 } | set(ACCUMULATE)
 RANGE_WORDS = {"FROM", "UPFROM", "DOWNFROM", "TO", "UPTO", "BELOW", "DOWNTO", "ABOVE", "BY"}
 
@@ -67,6 +70,7 @@ class _LoopState:
     acc: tuple[str, str] | None = None  # (kind, variable)
     end: str | None = None  # inner block for mid-body exits
     main: bool = False  # a main clause was seen
+    default: c.Expr | None = None  # the result without accumulation (T after ALWAYS)
 
 
 def expand_loop(ex: Expander, form: SList, scope: Scope) -> c.Expr:
@@ -74,10 +78,31 @@ def expand_loop(ex: Expander, form: SList, scope: Scope) -> c.Expr:
     sp = form.span
     items = form.items[1:]
     inner = scope.with_block(None)
+    name = None
+    if len(items) >= 2 and _word(items[0]) == "NAMED":
+        name = symbol(items[1], "a loop name").name
+        inner = inner.with_block(name)
+        items = items[2:]
     if all(isinstance(item, SList) for item in items):
         body = seq([ex.expr(i, inner) for i in items], sp) if items else c.NIL
-        return c.Block(None, c.Loop(c.Const(True, sp), body, c.NIL, sp), sp)
-    return _Parser(ex, form, items, _LoopState(inner)).run()
+        loop = c.Block(None, c.Loop(c.Const(True, sp), body, c.NIL, sp), sp)
+    else:
+        loop = _Parser(ex, form, items, _LoopState(inner)).run()
+    return loop if name is None else c.Block(name, loop, sp)
+
+
+def _pattern_parts(pattern: Form, value: c.Expr) -> list[tuple[Symbol, c.Expr]]:
+    """The variables of a loop destructuring pattern with the part of `value` each gets
+    (NIL in the pattern skips a part)."""
+    if isinstance(pattern, Symbol):
+        return [] if pattern.name == "NIL" else [(pattern, value)]
+    if not isinstance(pattern, SList):
+        raise error(f"LOOP: cannot destructure into {show(pattern)}", pattern)
+    out: list[tuple[Symbol, c.Expr]] = []
+    for i, part in enumerate(pattern.items):
+        nth = c.Call("NTH", (c.Const(i, pattern.span), value), pattern.span)
+        out.extend(_pattern_parts(part, nth))
+    return out
 
 
 class _Parser:
@@ -142,7 +167,7 @@ class _Parser:
         )
         if st.end is not None:
             loop = c.Block(st.end, loop, sp)
-        result: c.Expr = c.NIL
+        result: c.Expr = st.default or c.NIL
         if st.acc is not None:
             kind, var = st.acc
             ref = c.VarRef(var, sp)
@@ -174,7 +199,11 @@ class _Parser:
             return
         var_form = self.next("a variable")
         if isinstance(var_form, SList):
-            raise error("LOOP: destructuring is not supported", var_form)
+            if word in ("FOR", "AS") and self.word() == "IN":
+                self.i += 1
+                self.for_in_destructuring(var_form, sp)
+                return
+            raise error("LOOP: destructuring is only supported in FOR (...) IN", var_form)
         if word == "WITH":
             init = c.NIL
             if self.word() == "=":
@@ -223,6 +252,24 @@ class _Parser:
         st.tests.append(ref)
         st.steps.append(c.SetVar(tmp, c.Call("CDR", (ref,), sp), sp))
         st.steps.append(c.SetVar(name, c.Call("CAR", (ref,), sp), sp))
+
+    def for_in_destructuring(self, pattern: SList, sp: Span) -> None:
+        """`for (a (b c)) in list`: each variable is set from its part of the element."""
+        st = self.st
+        lst = self.expr()
+        tmp = self.ex.fresh("LIST")
+        st.bindings.append((tmp, lst))
+        ref = c.VarRef(tmp, sp)
+        elem = self.ex.fresh("ELEMENT")
+        st.bindings.append((elem, c.Call("CAR", (ref,), sp)))
+        eref = c.VarRef(elem, sp)
+        parts = _pattern_parts(pattern, eref)
+        names = [self.bind(var, get) for var, get in parts]
+        st.tests.append(ref)
+        st.steps.append(c.SetVar(tmp, c.Call("CDR", (ref,), sp), sp))
+        st.steps.append(c.SetVar(elem, c.Call("CAR", (ref,), sp), sp))
+        for name, (_, get) in zip(names, parts, strict=True):
+            st.steps.append(c.SetVar(name, get, sp))
 
     def for_range(self, var_form: Form, sp: Span) -> None:
         st = self.st
@@ -299,6 +346,21 @@ class _Parser:
             return c.If(test, clause, c.NIL, sp)
         if word == "RETURN":
             return c.ReturnFrom(None, self.expr(), sp)
+        if word == "THEREIS":
+            tmp = self.ex.fresh("THEREIS")
+            ref = c.VarRef(tmp, sp)
+            return c.Let(
+                ((tmp, self.expr()),), c.If(ref, c.ReturnFrom(None, ref, sp), c.NIL, sp), sp
+            )
+        if word in ("ALWAYS", "NEVER"):
+            if st.acc is not None:
+                raise error(f"LOOP: cannot mix {word} and {st.acc[0]}", item)
+            st.default = c.Const(True, sp)
+            leave = c.ReturnFrom(None, c.NIL, sp)
+            test = self.expr()
+            return (
+                c.If(test, c.NIL, leave, sp) if word == "ALWAYS" else c.If(test, leave, c.NIL, sp)
+            )
         if word == "INITIALLY":
             st.prologue.extend(self.compounds())
             return None

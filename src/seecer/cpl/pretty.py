@@ -79,6 +79,14 @@ def pretty(e: c.Expr | c.Handler) -> str:
         case c.Print(op=op, args=args, to_string=s):
             dest = " NIL" if op == "format" and s else (" T" if op == "format" else "")
             return f"({op}{dest}" + "".join(" " + p(a) for a in args) + ")"
+        case c.Apply(fn=f, args=args):
+            return f"(apply {p(f)}" + "".join(" " + p(a) for a in args) + ")"
+        case c.Values(expr=x):
+            return f"(values-list {p(x)})"
+        case c.MultipleValueList(expr=x):
+            return f"(multiple-value-list {p(x)})"
+        case c.UnwindProtect(body=b, cleanup=x):
+            return f"(unwind-protect {p(b)} {p(x)})"
     raise TypeError(f"not a core expression: {e!r}")
 
 
@@ -89,4 +97,6 @@ def _params(ps: c.Params) -> str:
         parts += [f"({n} {pretty(d)})" for n, d in ps.optional]
     if ps.rest:
         parts += ["&rest", ps.rest]
+    if ps.signature is not None and ps.signature.keys is not None:
+        parts += ["&key", *ps.signature.keys]
     return "(" + " ".join(parts) + ")"

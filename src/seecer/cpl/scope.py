@@ -19,6 +19,8 @@ class Scope:
     in_handler: bool = False
     #: retry counter -> core variable
     counters: Mapping[str, str] = field(default_factory=lambda: MappingProxyType({}))
+    #: local function (flet / labels) -> core variable holding its closure
+    functions: Mapping[str, str] = field(default_factory=lambda: MappingProxyType({}))
 
     def with_var(self, source: str, core: str) -> Scope:
         """`source` now refers to the core variable `core`."""
@@ -31,6 +33,10 @@ class Scope:
     def with_counter(self, source: str, core: str) -> Scope:
         """Inside `with-retry-counters` declaring `source`."""
         return replace(self, counters=MappingProxyType({**self.counters, source: core}))
+
+    def with_function(self, source: str, core: str) -> Scope:
+        """Inside `flet` / `labels` defining the local function `source`."""
+        return replace(self, functions=MappingProxyType({**self.functions, source: core}))
 
     def handler(self) -> Scope:
         """Inside a failure-handler clause."""

@@ -9,13 +9,13 @@ from collections.abc import Callable
 from typing import TYPE_CHECKING
 
 from seecer.cpl import core as c
+from seecer.cpl import lambdalist
 from seecer.cpl.builtins import BUILTINS
 from seecer.cpl.forms import (
     QUASIQUOTE,
     UNQUOTE,
     UNQUOTE_SPLICING,
     Form,
-    Keyword,
     SList,
     String,
     Symbol,
@@ -112,6 +112,8 @@ def _function(ex: Expander, form: SList, scope: Scope) -> c.Expr:
     if head_name(arg) == "LAMBDA":
         return ex.expr(arg, scope)
     name = symbol(arg, "a function name")
+    if name.name in scope.functions:
+        return c.VarRef(scope.functions[name.name], form.span)
     if name.name not in ex.functions and name.name not in BUILTINS:
         raise error(f"unknown function {name.name}", arg)
     return c.FunctionRef(name.name, form.span)
@@ -287,64 +289,14 @@ def _let(ex: Expander, form: SList, scope: Scope) -> c.Expr:
     return let(bindings, body, form.span) if bindings else body
 
 
-@special("SETF", "SETQ")
-def _setf(ex: Expander, form: SList, scope: Scope) -> c.Expr:
-    args = form.items[1:]
-    if len(args) % 2:
-        raise error(f"{head_name(form)} needs place/value pairs", form)
-    sets: list[c.Expr] = []
-    for place, value in zip(args[::2], args[1::2], strict=True):
-        name = _place(ex, place, scope, form)
-        sets.append(c.SetVar(name, ex.expr(value, scope), place.span))
-    return seq(sets, form.span) if sets else c.NIL
-
-
-def _place(ex: Expander, place: Form, scope: Scope, form: SList) -> str:
-    if isinstance(place, SList):
-        raise error(f"only variables can be assigned, not {show(place)}", place)
-    return ex.variable(symbol(place, "a variable"), scope)
-
-
-@special("PUSH")
-def _push(ex: Expander, form: SList, scope: Scope) -> c.Expr:
-    item, place = nargs(form, 2, 2)
-    name = _place(ex, place, scope, form)
-    value = c.Call("CONS", (ex.expr(item, scope), c.VarRef(name, place.span)), form.span)
-    return c.SetVar(name, value, form.span)
-
-
-@special("POP")
-def _pop(ex: Expander, form: SList, scope: Scope) -> c.Expr:
-    (place,) = nargs(form, 1, 1)
-    name = _place(ex, place, scope, form)
-    ref = c.VarRef(name, place.span)
-    tmp = ex.fresh("POP")
-    body = c.Seq(
-        (c.SetVar(name, c.Call("CDR", (ref,), form.span), form.span), c.VarRef(tmp, form.span)),
-        form.span,
-    )
-    return c.Let(((tmp, c.Call("CAR", (ref,), form.span)),), body, form.span)
-
-
-@special("INCF", "DECF")
-def _incf(ex: Expander, form: SList, scope: Scope) -> c.Expr:
-    args = nargs(form, 1, 2)
-    name = _place(ex, args[0], scope, form)
-    delta = ex.expr(args[1], scope) if len(args) == 2 else c.Const(1, form.span)
-    op = "+" if head_name(form) == "INCF" else "-"
-    value = c.Call(op, (c.VarRef(name, args[0].span), delta), form.span)
-    return c.SetVar(name, value, form.span)
-
-
 # ---------------------------------------------------------------- functions
 
 
 @special("LAMBDA")
 def _lambda(ex: Expander, form: SList, scope: Scope) -> c.Expr:
     args = nargs(form, 1, None)
-    raw = ex.lambda_list(args[0])
-    params, inner = ex.params(raw, scope)
-    return c.Lambda(params, _body(ex, args[1:], inner, form), form.span)
+    params, inner, prologue = lambdalist.lower(ex, ex.lambda_list(args[0]), scope, "LAMBDA")
+    return c.Lambda(params, let(prologue, _body(ex, args[1:], inner, form), form.span), form.span)
 
 
 @special("FUNCALL")
@@ -353,7 +305,7 @@ def _funcall(ex: Expander, form: SList, scope: Scope) -> c.Expr:
     fn, rest = args[0], args[1:]
     if head_name(fn) == "FUNCTION" and isinstance(fn, SList) and len(fn.items) == 2:
         name = fn.items[1]
-        if isinstance(name, Symbol):
+        if isinstance(name, Symbol) and name.name not in scope.functions:
             return ex.call(name, rest, scope, form)
     return c.Call(ex.expr(fn, scope), ex.exprs(rest, scope), form.span)
 
@@ -377,7 +329,12 @@ def _mapcar(ex: Expander, form: SList, scope: Scope) -> c.Expr:
         def apply(cars: tuple[c.Expr, ...]) -> c.Expr:
             return c.Let(tuple(zip(lam_params.required, cars, strict=True)), lam.body, sp)
 
-    elif head_name(fn) == "FUNCTION" and isinstance(fn, SList) and isinstance(fn.items[-1], Symbol):
+    elif (
+        head_name(fn) == "FUNCTION"
+        and isinstance(fn, SList)
+        and isinstance(fn.items[-1], Symbol)
+        and fn.items[-1].name not in scope.functions
+    ):
         name = fn.items[-1]
         assert isinstance(name, Symbol)
         ex.check_arity(name, len(lists), form)
@@ -476,30 +433,6 @@ def _loop(ex: Expander, form: SList, scope: Scope) -> c.Expr:
 def _perform(ex: Expander, form: SList, scope: Scope) -> c.Expr:
     (arg,) = nargs(form, 1, 1)
     return c.Perform(ex.expr(arg, scope), form.span)
-
-
-@special("A", "AN")
-def _designator(ex: Expander, form: SList, scope: Scope) -> c.Expr:
-    args = nargs(form, 1, None)
-    kind = symbol(args[0], "a designator kind").name.lower()
-    if kind not in c.DESIGNATOR_KINDS:
-        kinds = ", ".join(c.DESIGNATOR_KINDS)
-        raise error(f"unknown designator kind {kind.upper()} (expected {kinds})", args[0])
-    props: list[tuple[str, c.Expr]] = []
-    for prop in args[1:]:
-        items = slist(prop, "a designator property (key value)").items
-        if len(items) != 2 or not isinstance(items[0], Symbol | Keyword):
-            raise error(f"designator property must be (key value), got {show(prop)}", prop)
-        props.append((items[0].name, _desig_value(ex, items[1], scope)))
-    return c.Designator(kind, tuple(props), form.span)
-
-
-def _desig_value(ex: Expander, form: Form, scope: Scope) -> c.Expr:
-    """Inside a designator: `?x` is evaluated, other bare symbols become keywords."""
-    if isinstance(form, Symbol) and form.name not in ("T", "NIL"):
-        if not form.name.startswith("?"):
-            return c.Const(Keyword(form.name), form.span)
-    return ex.expr(form, scope)
 
 
 def _children(ex: Expander, form: SList, scope: Scope) -> tuple[c.Expr, ...]:

@@ -17,6 +17,17 @@ CONDITION_PARENTS: dict[str, str] = {
     "SERIOUS-CONDITION": "CONDITION",
     "ERROR": "SERIOUS-CONDITION",
     "TYPE-ERROR": "ERROR",
+    "SIMPLE-ERROR": "ERROR",
+    "SIMPLE-CONDITION": "CONDITION",
+    "WARNING": "CONDITION",
+    "SIMPLE-WARNING": "WARNING",
+    "ARITHMETIC-ERROR": "ERROR",
+    "DIVISION-BY-ZERO": "ARITHMETIC-ERROR",
+    "CONTROL-ERROR": "ERROR",
+    "PROGRAM-ERROR": "ERROR",
+    "CELL-ERROR": "ERROR",
+    "UNBOUND-VARIABLE": "CELL-ERROR",
+    "UNDEFINED-FUNCTION": "CELL-ERROR",
     "CASE-FAILURE": "TYPE-ERROR",
     "PLAN-FAILURE": "SERIOUS-CONDITION",
     "SIMPLE-PLAN-FAILURE": "PLAN-FAILURE",
@@ -139,7 +150,9 @@ def lisp_text(value: Any, escape: bool = True) -> str:
         return str(value.numerator) if value.denominator == 1 else repr(float(value))
     if isinstance(value, str):
         return '"' + value.replace('"', '\\"') + '"' if escape else value
-    if isinstance(value, Keyword | Symbol):
+    if isinstance(value, Keyword):
+        return str(value) if escape else value.name  # `~a` prints no colon
+    if isinstance(value, Symbol):
         return str(value)
     if isinstance(value, tuple):
         return "(" + " ".join(lisp_text(v, escape) for v in value) + ")"
@@ -149,5 +162,7 @@ def lisp_text(value: Any, escape: bool = True) -> str:
     if isinstance(value, Vec3):
         return f"#<3D-VECTOR ({lisp_text(value.x)} {lisp_text(value.y)} {lisp_text(value.z)})>"
     if isinstance(value, Failure):
+        if not escape and value.message:
+            return value.message  # `~a` of a condition is its report
         return f"#<{value.type} {value.message}>"
     return str(value)

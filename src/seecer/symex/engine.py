@@ -19,6 +19,7 @@ from typing import Any, Protocol
 from seecer.cpl import core as c
 from seecer.cpl.errors import StepLimit
 from seecer.cpl.interp import Env, Interpreter, Performed
+from seecer.cpl.lispnatives import PASS_THROUGH
 from seecer.cpl.values import DesignatorValue, Pose, Vec3
 from seecer.dec.syntax import Span
 from seecer.symex import merge
@@ -225,6 +226,10 @@ class SymbolicInterpreter(Interpreter):
 
     def apply(self, fn: Any, args: list[Any], span: Span | None) -> Any:
         name = fn.name if hasattr(fn, "name") and not isinstance(fn, str) else fn
+        keep = PASS_THROUGH.get(name) if isinstance(name, str) else None
+        if keep is not None and name not in self.program.functions:  # mutable data
+            args = [self.concrete(a, span) if i in keep else a for i, a in enumerate(args)]
+            return super().apply(fn, args, span)
         if isinstance(name, str) and name not in self.program.functions:
             symbolic = any(is_symbolic(a) or _nested_symbolic(a) for a in args)
             if symbolic:

@@ -19,6 +19,7 @@ from __future__ import annotations
 from typing import Any
 
 from seecer.cpl import core as c
+from seecer.cpl.lispnatives import IMPURE
 from seecer.symex.values import TRUE, Expr, Failed, SymBool, SymChoice, conj, disj, negation
 
 # Forms whose evaluation only computes a value from their parts.
@@ -60,7 +61,7 @@ def _pure(e: c.Expr, program: c.Program, memo: dict[int, bool]) -> bool:
             return False
         fn = program.functions.get(e.fn)
         if fn is None:
-            return True  # a native (all are functions of their arguments) or a DEC function
+            return e.fn not in IMPURE  # a native (a function of its arguments) or DEC function
         return pure(fn.body, program, memo) and all(
             pure(d, program, memo) for _, d in fn.params.optional
         )

@@ -1,0 +1,644 @@
+"""CLOS basics, `defstruct` and `define-condition`, translated at top level into
+ordinary `defun` forms over the `lispnatives` instance helpers.
+
+- `defclass` records a `LispClass` (precedence list: depth-first over the
+  superclasses, duplicates kept at their last place, then STANDARD-OBJECT and T; exact
+  for single inheritance) and gives a constructor `%MAKE-<class>` (initargs checked,
+  initforms evaluated at each `make-instance`) and reader/writer/accessor methods.
+- `defgeneric` / `defmethod`: each method is a defun taking the list of the next
+  methods and the argument list before its own parameters; the generic is a defun
+  that asks `%METHODS` for the applicable methods, most specific first (class and
+  `eql` specializers, standard order), and applies the first.  `call-next-method`
+  and `next-method-p` use the hidden parameters.  Method qualifiers (`:before`,
+  `:after`, `:around`) are a located "not supported".
+- `(setf (name args) v)` calls `%SETF-<name>` (accessors, defstruct slots, and
+  `(defmethod (setf name) ...)`); see `places.py`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+from seecer.cpl import core as c
+from seecer.cpl.forms import Form, Keyword, SList, String, Symbol, show
+from seecer.cpl.lispnatives import Instance, LispClass, class_precedence, register
+from seecer.cpl.lowering import datum, error, nargs, slist, symbol
+from seecer.cpl.natives import NativeError, as_list, eql
+from seecer.cpl.scope import Scope
+from seecer.cpl.specials import special
+from seecer.cpl.values import CONDITION_PARENTS, Failure, lisp_text
+from seecer.dec.syntax import Span
+
+if TYPE_CHECKING:
+    from seecer.cpl.expand import Expander
+
+NEXT = "%NEXT-METHODS"
+ARGS = "%METHOD-ARGS"
+
+
+@dataclass(eq=False)
+class Method:
+    """One method: specializers per required parameter (None: T), its defun's name."""
+
+    specializers: tuple[tuple[str, Any] | None, ...]
+    function: str
+
+
+@dataclass(eq=False)
+class Generic:
+    """A generic function: its methods and the required-argument count."""
+
+    name: str
+    required: int
+    methods: list[Method] = field(default_factory=list)
+    span: Span | None = None
+
+
+def sym(name: str, span: Span) -> Symbol:
+    return Symbol(name, None, span)
+
+
+def lst(*items: Form, span: Span) -> SList:
+    return SList(tuple(items), span)
+
+
+def quoted(value: Form, span: Span) -> SList:
+    return lst(sym("QUOTE", span), value, span=span)
+
+
+def setf_name(name: str) -> str:
+    """The function `(setf (name ...) v)` calls."""
+    return f"%SETF-{name}"
+
+
+def function_name(form: Form) -> str:
+    """`name` or `(setf name)`."""
+    if isinstance(form, SList) and len(form.items) == 2 and isinstance(form.items[0], Symbol):
+        if form.items[0].name == "SETF":
+            return setf_name(symbol(form.items[1], "a function name").name)
+    return symbol(form, "a function name").name
+
+
+# ---------------------------------------------------------------- defclass
+
+
+def defclass(ex: Expander, form: SList) -> list[Form]:
+    args = nargs(form, 3, None)
+    sp = form.span
+    name = symbol(args[0], "a class name").name
+    supers = [symbol(s, "a superclass name").name for s in _items(args[1], "superclasses")]
+    slots: dict[str, tuple[str | None, Any]] = {}
+    order: list[str] = []
+    for s in supers:
+        parent = ex.lang.classes.get(s)
+        if parent is not None:
+            for slot, spec in parent.slots.items():
+                slots.setdefault(slot, spec)
+    out: list[Form] = []
+    accessors: list[tuple[str, str, str]] = []  # (kind, function, slot)
+    for spec in _items(args[2], "slot specifiers"):
+        slot_name, options = _slot(spec)
+        initarg, initform = slots.get(slot_name, (None, None))
+        for key, value in options:
+            if key == "INITARG":
+                initarg = _keyword(value)
+            elif key == "INITFORM":
+                initform = value
+            elif key in ("READER", "ACCESSOR", "WRITER"):
+                accessors.append((key, function_name(value), slot_name))
+        slots[slot_name] = (initarg, initform)
+        order.append(slot_name)
+    cls = LispClass(name, _precedence(ex, name, supers, "STANDARD-OBJECT"), slots)
+    ex.lang.classes[name] = cls
+    out.append(_constructor(cls, sp))
+    obj, value = sym("%OBJ", sp), sym("%VALUE", sp)
+    for kind, fname, slot in accessors:
+        get = lst(sym("SLOT-VALUE", sp), obj, quoted(sym(slot, sp), sp), span=sp)
+        put = lst(sym("%SET-SLOT-VALUE", sp), obj, quoted(sym(slot, sp), sp), value, span=sp)
+        if kind in ("READER", "ACCESSOR"):
+            out.append(_method(ex, fname, [(obj, sym(name, sp))], [], get, span=sp))
+        if kind in ("WRITER", "ACCESSOR"):
+            writer = setf_name(fname) if kind == "ACCESSOR" else fname
+            params = [(value, None), (obj, sym(name, sp))]
+            out.append(_method(ex, writer, params, [], put, span=sp))
+    return out
+
+
+def _items(form: Form, what: str) -> tuple[Form, ...]:
+    if isinstance(form, Symbol) and form.name == "NIL":
+        return ()
+    return slist(form, f"a list of {what}").items
+
+
+def _keyword(form: Form) -> str:
+    if isinstance(form, Keyword | Symbol):
+        return form.name
+    raise error(f"expected a keyword, got {show(form)}", form)
+
+
+def _slot(spec: Form) -> tuple[str, list[tuple[str, Form]]]:
+    if isinstance(spec, Symbol):
+        return spec.name, []
+    items = slist(spec, "a slot specifier").items
+    name = symbol(items[0], "a slot name").name
+    rest = items[1:]
+    if len(rest) % 2:
+        raise error(f"slot options must be :key value pairs in {show(spec)}", spec)
+    return name, [(_keyword(k), v) for k, v in zip(rest[::2], rest[1::2], strict=True)]
+
+
+def _precedence(ex: Expander, name: str, supers: list[str], root: str) -> tuple[str, ...]:
+    walk: list[str] = [name]
+    for s in supers:
+        parent = ex.lang.classes.get(s)
+        walk.extend(parent.precedence[:-2] if parent is not None else (s,))
+    seen: list[str] = []
+    for n in reversed(walk):
+        if n not in seen:
+            seen.append(n)
+    return (*reversed(seen), root, "T")
+
+
+def _constructor(cls: LispClass, sp: Span) -> Form:
+    """`(defun %make-<class> (&rest initargs) ...)`: check, allocate, fill slots."""
+    initargs, obj = sym("%INITARGS", sp), sym("%OBJ", sp)
+    keys = sorted({k for k, _ in cls.slots.values() if k is not None})
+    allowed = lst(*(Keyword(k, sp) for k in keys), span=sp) if keys else sym("NIL", sp)
+    body: list[Form] = [
+        lst(
+            sym("%CHECK-KEYS", sp),
+            quoted(sym(cls.name, sp), sp),
+            initargs,
+            quoted(allowed, sp),
+            sym("NIL", sp),
+            span=sp,
+        )
+    ]
+    for slot, (initarg, initform) in cls.slots.items():
+        put = sym("%SET-SLOT-VALUE", sp)
+        slot_q = quoted(sym(slot, sp), sp)
+        default = None
+        if initform is not None:
+            default = lst(put, obj, slot_q, initform, span=sp)
+        if initarg is None:
+            if default is not None:
+                body.append(default)
+            continue
+        found = lst(sym("%KEY-FIND", sp), initargs, Keyword(initarg, sp), span=sp)
+        given = lst(put, obj, slot_q, lst(sym("CAR", sp), sym("%FOUND", sp), span=sp), span=sp)
+        test = lst(sym("IF", sp), sym("%FOUND", sp), given, default or sym("NIL", sp), span=sp)
+        body.append(
+            lst(sym("LET", sp), lst(lst(sym("%FOUND", sp), found, span=sp), span=sp), test, span=sp)
+        )
+    alloc = lst(
+        sym("%ALLOCATE-INSTANCE", sp), lst(sym("%CLASS", sp), sym(cls.name, sp), span=sp), span=sp
+    )
+    let = lst(sym("LET", sp), lst(lst(obj, alloc, span=sp), span=sp), *body, obj, span=sp)
+    params = lst(sym("&REST", sp), initargs, span=sp)
+    return lst(sym("DEFUN", sp), sym(f"%MAKE-{cls.name}", sp), params, let, span=sp)
+
+
+# ---------------------------------------------------------------- defgeneric / defmethod
+
+
+def defgeneric(ex: Expander, form: SList) -> list[Form]:
+    args = nargs(form, 2, None)
+    name = function_name(args[0])
+    ll = _items(args[1], "parameters")
+    required = 0
+    for item in ll:
+        if isinstance(item, Symbol) and item.name.startswith("&"):
+            break
+        required += 1
+    _generic(ex, name, required, form)
+    out: list[Form] = []
+    for option in args[2:]:
+        if isinstance(option, SList) and option.items and _is_kw(option.items[0], "METHOD"):
+            method = SList((sym("DEFMETHOD", option.span), args[0], *option.items[1:]), option.span)
+            out.extend(defmethod(ex, method))
+    return out
+
+
+def _is_kw(form: Form, name: str) -> bool:
+    return isinstance(form, Keyword) and form.name == name
+
+
+def _generic(ex: Expander, name: str, required: int, where: Form) -> Generic:
+    generic = ex.lang.generics.get(name)
+    if generic is None:
+        generic = Generic(name, required, span=where.span)
+        ex.lang.generics[name] = generic
+    elif generic.required != required:
+        raise error(
+            f"method of {name} takes {required} required arguments, not {generic.required}", where
+        )
+    return generic
+
+
+def defmethod(ex: Expander, form: SList) -> list[Form]:
+    args = nargs(form, 2, None)
+    name = function_name(args[0])
+    rest = list(args[1:])
+    while rest and not isinstance(rest[0], SList | Symbol):
+        qualifier = rest.pop(0)
+        raise error(f"method qualifier {show(qualifier)} is not supported", qualifier)
+    if rest and isinstance(rest[0], Symbol) and rest[0].name != "NIL":
+        raise error(f"method qualifier {show(rest[0])} is not supported", rest[0])
+    ll = _items(rest[0], "parameters")
+    body = rest[1:]
+    params: list[tuple[Form, Form | None]] = []
+    tail: list[Form] = []
+    for i, item in enumerate(ll):
+        if isinstance(item, Symbol) and item.name.startswith("&"):
+            tail = list(ll[i:])
+            break
+        if isinstance(item, SList):
+            if len(item.items) != 2:
+                raise error(f"malformed specialized parameter {show(item)}", item)
+            params.append((item.items[0], item.items[1]))
+        else:
+            params.append((item, None))
+    return [_method(ex, name, params, tail, *body, span=form.span)]
+
+
+def _method(
+    ex: Expander,
+    name: str,
+    params: list[tuple[Form, Form | None]],
+    tail: list[Form],
+    *body: Form,
+    span: Span,
+) -> Form:
+    generic = _generic(ex, name, len(params), SList((), span))
+    specs = tuple(_specializer(ex, s) for _, s in params)
+    fname = f"{name}%METHOD{len(generic.methods) + 1}"
+    generic.methods.append(Method(specs, fname))
+    if any(isinstance(t, Symbol) and t.name == "&KEY" for t in tail):
+        if not any(isinstance(t, Symbol) and t.name == "&ALLOW-OTHER-KEYS" for t in tail):
+            aux = next(
+                (i for i, t in enumerate(tail) if isinstance(t, Symbol) and t.name == "&AUX"),
+                len(tail),
+            )
+            tail = [*tail[:aux], sym("&ALLOW-OTHER-KEYS", span), *tail[aux:]]
+    lambda_list = lst(sym(NEXT, span), sym(ARGS, span), *(p for p, _ in params), *tail, span=span)
+    doc_free = list(body)
+    if len(doc_free) > 1 and isinstance(doc_free[0], String):
+        doc_free.pop(0)
+    return lst(sym("DEFUN", span), sym(fname, span), lambda_list, *doc_free, span=span)
+
+
+def _specializer(ex: Expander, form: Form | None) -> tuple[str, Any] | None:
+    if form is None:
+        return None
+    if isinstance(form, Symbol):
+        return None if form.name == "T" else ("class", form.name)
+    items = slist(form, "a specializer").items
+    if len(items) == 2 and isinstance(items[0], Symbol) and items[0].name == "EQL":
+        value = items[1]
+        if isinstance(value, SList) and value.items and isinstance(value.items[0], Symbol):
+            if value.items[0].name == "QUOTE" and len(value.items) == 2:
+                return ("eql", datum(value.items[1]))
+        if isinstance(value, SList | Symbol) and not (
+            isinstance(value, Symbol) and value.name in ("T", "NIL")
+        ):
+            raise error(f"eql specializer must be a literal, got {show(value)}", value)
+        return ("eql", datum(value))
+    raise error(f"unsupported specializer {show(form)}", form)
+
+
+def generic_functions(ex: Expander) -> list[Form]:
+    """The dispatching defuns of every generic (after all methods are known)."""
+    out: list[Form] = []
+    for generic in ex.lang.generics.values():
+        sp = generic.span or Span("<generic>", 0, 0)
+        required = [sym(f"%ARG{i}", sp) for i in range(generic.required)]
+        more = sym("%MORE", sp)
+        args = lst(sym("LIST*", sp), *required, more, span=sp)
+        positions = [
+            i for i in range(generic.required) if any(m.specializers[i] for m in generic.methods)
+        ]
+        dispatch = lst(sym("LIST", sp), *(required[i] for i in positions), span=sp)
+        methods = lst(
+            sym("%METHODS", sp),
+            lst(sym("%GENERIC", sp), sym(generic.name, sp), span=sp),
+            dispatch,
+            span=sp,
+        )
+        call = lst(
+            sym("APPLY", sp),
+            lst(sym("CAR", sp), sym("%MS", sp), span=sp),
+            lst(sym("CDR", sp), sym("%MS", sp), span=sp),
+            sym("%AS", sp),
+            sym("%AS", sp),
+            span=sp,
+        )
+        bindings = lst(
+            lst(sym("%AS", sp), args, span=sp), lst(sym("%MS", sp), methods, span=sp), span=sp
+        )
+        body = lst(sym("LET*", sp), bindings, call, span=sp)
+        lambda_list = lst(*required, sym("&REST", sp), more, span=sp)
+        out.append(lst(sym("DEFUN", sp), sym(generic.name, sp), lambda_list, body, span=sp))
+    return out
+
+
+def _applicable(generic: Generic, args: tuple) -> list[Method]:
+    positions = [
+        i for i in range(generic.required) if any(m.specializers[i] for m in generic.methods)
+    ]
+    values = dict(zip(positions, args, strict=True))
+    precedence = {i: class_precedence(v) for i, v in values.items()}
+
+    def applies(m: Method) -> bool:
+        for i, spec in enumerate(m.specializers):
+            if spec is None:
+                continue
+            kind, what = spec
+            if kind == "eql" and not eql(values[i], what):
+                return False
+            if kind == "class" and what not in precedence[i]:
+                return False
+        return True
+
+    def rank(m: Method) -> tuple:
+        key = []
+        for i in positions:
+            spec = m.specializers[i]
+            if spec is None:
+                key.append(len(precedence[i]))
+            elif spec[0] == "eql":
+                key.append(-1)
+            else:
+                key.append(precedence[i].index(spec[1]))
+        return tuple(key)
+
+    return sorted((m for m in generic.methods if applies(m)), key=rank)
+
+
+def _methods(generic: Any, args: Any) -> Any:
+    from seecer.cpl.interp import FunctionValue
+
+    found = _applicable(generic, as_list(args))
+    if not found:
+        shown = " ".join(lisp_text(a) for a in as_list(args))
+        raise NativeError(f"no applicable method of {generic.name} for ({shown})")
+    return tuple(FunctionValue(m.function) for m in found)
+
+
+def _allocate(cls: Any) -> Instance:
+    return Instance(cls, {})
+
+
+def _call_next(next_methods: Any, args: Any) -> Any:
+    if next_methods is None:
+        raise NativeError("CALL-NEXT-METHOD: there is no next method")
+    return next_methods
+
+
+register("%METHODS", _methods, 2, 2)
+register("%ALLOCATE-INSTANCE", _allocate, 1, 1, frozenset({0}))
+register("%NEXT-METHOD", _call_next, 2, 2, frozenset({0}))
+
+
+# ---------------------------------------------------------------- defstruct
+
+
+def defstruct(ex: Expander, form: SList) -> list[Form]:
+    args = nargs(form, 1, None)
+    sp = form.span
+    head = args[0]
+    options: list[Form] = []
+    if isinstance(head, SList):
+        name = symbol(head.items[0], "a structure name").name
+        options = list(head.items[1:])
+    else:
+        name = symbol(head, "a structure name").name
+    conc = f"{name}-"
+    constructors: list[tuple[str, Form | None]] = []
+    default_constructor = True
+    predicate, copier = f"{name}-P", f"COPY-{name}"
+    include: str | None = None
+    for opt in options:
+        key, values = (opt.name, ()) if isinstance(opt, Keyword) else (None, ())
+        if isinstance(opt, SList) and opt.items:
+            key, values = _keyword(opt.items[0]), opt.items[1:]
+        if key == "CONC-NAME":
+            conc = "" if not values or _nil(values[0]) else _string_of(values[0])
+        elif key == "CONSTRUCTOR":
+            if values and _nil(values[0]):
+                default_constructor = False
+            elif values:
+                default_constructor = False
+                constructors.append(
+                    (
+                        symbol(values[0], "a constructor name").name,
+                        values[1] if len(values) > 1 else None,
+                    )
+                )
+        elif key == "PREDICATE":
+            predicate = "" if values and _nil(values[0]) else symbol(values[0], "a name").name
+        elif key == "COPIER":
+            copier = "" if values and _nil(values[0]) else symbol(values[0], "a name").name
+        elif key == "INCLUDE":
+            include = symbol(values[0], "a structure name").name
+        elif key not in ("TYPE", "NAMED", "PRINT-FUNCTION", "PRINT-OBJECT"):
+            raise error(f"defstruct option {show(opt)} is not supported", opt)
+    if default_constructor:
+        constructors.append((f"MAKE-{name}", None))
+    fields = list(args[1:])
+    if fields and isinstance(fields[0], String):
+        fields.pop(0)
+    slots: dict[str, tuple[str | None, Any]] = {}
+    if include is not None:
+        parent = ex.lang.classes.get(include)
+        if parent is None or not parent.struct:
+            raise error(f"unknown structure {include} in :include", form)
+        slots.update(parent.slots)
+    for f in fields:
+        if isinstance(f, SList):
+            slot = symbol(f.items[0], "a slot name").name
+            slots[slot] = (slot, f.items[1] if len(f.items) > 1 else None)
+        else:
+            slots[symbol(f, "a slot name").name] = (symbol(f, "a slot name").name, None)
+    supers = [include] if include else []
+    cls = LispClass(name, _precedence(ex, name, supers, "STRUCTURE-OBJECT"), slots, struct=True)
+    ex.lang.classes[name] = cls
+    out: list[Form] = []
+    obj, value = sym("%OBJ", sp), sym("%VALUE", sp)
+    cls_form = lst(sym("%CLASS", sp), sym(name, sp), span=sp)
+    for cname, boa in constructors:
+        if boa is None:
+            keys = [
+                lst(sym(s, sp), init or sym("NIL", sp), span=sp) for s, (_, init) in slots.items()
+            ]
+            ll = lst(sym("&KEY", sp), *keys, span=sp)
+        else:
+            ll = boa
+        sets = [
+            lst(
+                sym("%SET-SLOT-VALUE", sp),
+                obj,
+                quoted(sym(s, sp), sp),
+                _boa_value(s, slots[s][1], boa, sp),
+                span=sp,
+            )
+            for s in slots
+        ]
+        alloc = lst(sym("%ALLOCATE-INSTANCE", sp), cls_form, span=sp)
+        body = lst(sym("LET", sp), lst(lst(obj, alloc, span=sp), span=sp), *sets, obj, span=sp)
+        out.append(lst(sym("DEFUN", sp), sym(cname, sp), ll, body, span=sp))
+    for s in slots:
+        accessor = f"{conc}{s}"
+        get = lst(sym("%STRUCT-REF", sp), cls_form, quoted(sym(s, sp), sp), obj, span=sp)
+        out.append(lst(sym("DEFUN", sp), sym(accessor, sp), lst(obj, span=sp), get, span=sp))
+        put = lst(
+            sym("PROGN", sp),
+            get,
+            lst(sym("%SET-SLOT-VALUE", sp), obj, quoted(sym(s, sp), sp), value, span=sp),
+            span=sp,
+        )
+        out.append(
+            lst(
+                sym("DEFUN", sp),
+                sym(setf_name(accessor), sp),
+                lst(value, obj, span=sp),
+                put,
+                span=sp,
+            )
+        )
+    if predicate:
+        test = lst(sym("TYPEP", sp), obj, quoted(sym(name, sp), sp), span=sp)
+        out.append(lst(sym("DEFUN", sp), sym(predicate, sp), lst(obj, span=sp), test, span=sp))
+    if copier:
+        copy = lst(sym("%COPY-INSTANCE", sp), obj, span=sp)
+        out.append(lst(sym("DEFUN", sp), sym(copier, sp), lst(obj, span=sp), copy, span=sp))
+    return out
+
+
+def _boa_value(slot: str, init: Form | None, boa: Form | None, sp: Span) -> Form:
+    if boa is None:
+        return sym(slot, sp)
+    names = {
+        (
+            p.name
+            if isinstance(p, Symbol)
+            else symbol(slist(p, "a parameter").items[0], "a name").name
+        )
+        for p in slist(boa, "a lambda list").items
+        if not (isinstance(p, Symbol) and p.name.startswith("&"))
+    }
+    return sym(slot, sp) if slot in names else (init or sym("NIL", sp))
+
+
+def _nil(form: Form) -> bool:
+    return isinstance(form, Symbol) and form.name == "NIL"
+
+
+def _string_of(form: Form) -> str:
+    if isinstance(form, String):
+        return form.value.upper()
+    if isinstance(form, Symbol | Keyword):
+        return form.name
+    raise error(f"expected a name, got {show(form)}", form)
+
+
+# ---------------------------------------------------------------- define-condition
+
+
+def define_condition(ex: Expander, form: SList) -> list[Form]:
+    args = nargs(form, 2, None)
+    sp = form.span
+    name = symbol(args[0], "a condition name").name
+    parents = [symbol(p, "a condition type").name for p in _items(args[1], "parent types")]
+    CONDITION_PARENTS[name] = parents[0] if parents else "CONDITION"
+    out: list[Form] = []
+    cond = sym("%COND", sp)
+    for spec in _items(args[2], "slot specifiers") if len(args) > 2 else ():
+        slot, options = _slot(spec)
+        initarg = next((_keyword(v) for k, v in options if k == "INITARG"), None)
+        initform = next((v for k, v in options if k == "INITFORM"), sym("NIL", sp))
+        for key, value in options:
+            if key in ("READER", "ACCESSOR") and initarg is not None:
+                get = lst(sym("%CONDITION-SLOT", sp), cond, Keyword(initarg, sp), initform, span=sp)
+                out.append(
+                    lst(
+                        sym("DEFUN", sp),
+                        sym(function_name(value), sp),
+                        lst(cond, span=sp),
+                        get,
+                        span=sp,
+                    )
+                )
+    return out
+
+
+def _condition_slot(cond: Any, initarg: Any, default: Any = None) -> Any:
+    if not isinstance(cond, Failure):
+        raise NativeError(f"not a condition: {lisp_text(cond)}")
+    items = cond.args
+    for i in range(0, len(items) - 1, 2):
+        if items[i] == initarg:
+            return items[i + 1]
+    return default
+
+
+register("%CONDITION-SLOT", _condition_slot, 2, 3)
+
+
+# ---------------------------------------------------------------- expression forms
+
+
+@special("%CLASS")
+def _class(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+    (name,) = nargs(form, 1, 1)
+    cls = ex.lang.classes.get(symbol(name, "a class name").name)
+    if cls is None:
+        raise error(f"unknown class {show(name)}", name)
+    return c.Const(cls, form.span)  # type: ignore[arg-type]
+
+
+@special("%GENERIC")
+def _generic_ref(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+    (name,) = nargs(form, 1, 1)
+    return c.Const(ex.lang.generics[symbol(name, "a name").name], form.span)  # type: ignore[arg-type]
+
+
+@special("MAKE-INSTANCE")
+def _make_instance(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+    args = nargs(form, 1, None)
+    cls = args[0]
+    if isinstance(cls, SList) and len(cls.items) == 2 and isinstance(cls.items[0], Symbol):
+        if cls.items[0].name == "QUOTE" and isinstance(cls.items[1], Symbol):
+            name = cls.items[1].name
+            known = ex.lang.classes.get(name)
+            if known is None or known.struct:
+                raise error(f"unknown class {name}", cls)
+            head = Symbol(f"%MAKE-{name}", None, form.span)
+            return ex.call(head, args[1:], scope, form)
+    raise error("MAKE-INSTANCE of a class that is not a quoted name is not supported", cls)
+
+
+@special("CALL-NEXT-METHOD")
+def _call_next_method(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+    if NEXT not in scope.vars:
+        raise error("CALL-NEXT-METHOD outside a method", form)
+    sp = form.span
+    nxt = c.Call("%NEXT-METHOD", (c.VarRef(scope.vars[NEXT], sp), c.NIL), sp)
+    args: c.Expr = c.VarRef(scope.vars[ARGS], sp)
+    if len(form.items) > 1:
+        args = c.Call("LIST", ex.exprs(form.items[1:], scope), sp)
+    tmp, atmp = ex.fresh("NEXT"), ex.fresh("ARGS")
+    call = c.Apply(
+        c.Call("CAR", (c.VarRef(tmp, sp),), sp),
+        (c.Call("CDR", (c.VarRef(tmp, sp),), sp), c.VarRef(atmp, sp), c.VarRef(atmp, sp)),
+        sp,
+    )
+    return c.Let(((tmp, nxt), (atmp, args)), call, sp)
+
+
+@special("NEXT-METHOD-P")
+def _next_method_p(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+    nargs(form, 0, 0)
+    if NEXT not in scope.vars:
+        raise error("NEXT-METHOD-P outside a method", form)
+    return c.Call("CONSP", (c.VarRef(scope.vars[NEXT], form.span),), form.span)

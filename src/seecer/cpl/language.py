@@ -1,0 +1,107 @@
+"""The Common Lisp layer over the CPL core: per-program state of the expander and the
+top-level pass that runs before functions are declared.
+
+`normalize` turns a file's top-level forms into the `defun` / `defparameter` forms
+the expander declares: `progn` and `eval-when` are flattened; `defmacro` defines a
+macro (`macros.py`) and a macro call at top level is expanded; `defclass`,
+`defgeneric`, `defmethod`, `defstruct` and `define-condition` become defuns
+(`clos.py`); the Lisp prelude (`prelude.py`: `remove-if`, `reduce`, `sort`, `pi`, ...)
+contributes the definitions the program mentions and does not define itself.
+
+Importing this module registers the special forms of `clforms.py` and `places.py`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
+
+from seecer.cpl import clforms, clos, designators, macros, places, prelude  # noqa: F401
+from seecer.cpl import core as c
+from seecer.cpl.forms import Form, SList, Symbol, head_name
+from seecer.cpl.lispnatives import LispClass
+from seecer.cpl.lowering import error
+from seecer.cpl.scope import Scope
+
+if TYPE_CHECKING:
+    from seecer.cpl.expand import Expander
+
+_DEFUNS = ("DEFUN", "DEF-CRAM-FUNCTION", "DEF-TOP-LEVEL-CRAM-FUNCTION")
+_IGNORED = ("DEFTYPE", "DECLAIM", "PROCLAIM")
+
+
+@dataclass
+class LangState:
+    """What the Lisp layer knows while one program is expanded."""
+
+    macros: dict[str, macros.Macro] = field(default_factory=dict)
+    classes: dict[str, LispClass] = field(default_factory=dict)
+    generics: dict[str, clos.Generic] = field(default_factory=dict)
+    #: core variable of a local function -> its parameters (arity checks)
+    local_params: dict[str, c.Params] = field(default_factory=dict)
+    macro_depth: int = 0
+
+    def head(self, ex: Expander, head: Symbol, form: SList, scope: Scope) -> c.Expr | None:
+        """A call of a local function or a macro, expanded; None for anything else."""
+        local = scope.functions.get(head.name)
+        if local is not None:
+            params = self.local_params.get(local)
+            n = len(form.items) - 1
+            if params is not None and not params.accepts(n):
+                raise error(f"{head.name} expects {params.describe()} arguments, got {n}", form)
+            fn = c.VarRef(local, head.span)
+            return c.Call(fn, ex.exprs(form.items[1:], scope), form.span)
+        macro = self.macros.get(head.name)
+        if macro is not None:
+            return macros.expand_in(ex, macro, form, scope)
+        return None
+
+
+def normalize(ex: Expander, forms: list[Form]) -> list[Form]:
+    """The program's top-level forms as defuns and globals (see the module docstring)."""
+    out: list[Form] = []
+    for form in forms:
+        _toplevel(ex, form, out)
+    out.extend(clos.generic_functions(ex))
+    return prelude.definitions(out) + out
+
+
+def _toplevel(ex: Expander, form: Form, out: list[Form]) -> None:
+    name = head_name(form)
+    if not isinstance(form, SList) or name is None:
+        out.append(form)
+        return
+    if name in ("PROGN", "LOCALLY"):
+        for item in form.items[1:]:
+            _toplevel(ex, item, out)
+    elif name == "EVAL-WHEN":
+        for item in form.items[2:]:
+            _toplevel(ex, item, out)
+    elif name == "DEFMACRO":
+        macro = macros.define(ex, form)
+        ex.lang.macros[macro.name] = macro
+    elif name in ex.lang.macros:
+        expansion = macros.expand(ex, ex.lang.macros[name], form)
+        ex.lang.macro_depth += 1
+        try:
+            if ex.lang.macro_depth > macros.MAX_DEPTH:
+                raise error(f"macro {name} expands more than {macros.MAX_DEPTH} times", form)
+            _toplevel(ex, expansion, out)
+        finally:
+            ex.lang.macro_depth -= 1
+    elif name == "DEFCLASS":
+        out.extend(clos.defclass(ex, form))
+    elif name == "DEFGENERIC":
+        out.extend(clos.defgeneric(ex, form))
+    elif name == "DEFMETHOD":
+        out.extend(clos.defmethod(ex, form))
+    elif name == "DEFSTRUCT":
+        out.extend(clos.defstruct(ex, form))
+    elif name == "DEFINE-CONDITION":
+        out.extend(clos.define_condition(ex, form))
+    elif name in _DEFUNS and len(form.items) > 1 and isinstance(form.items[1], SList):
+        # (defun (setf name) (value args...) body)
+        renamed = Symbol(clos.function_name(form.items[1]), None, form.items[1].span)
+        out.append(SList((form.items[0], renamed, *form.items[2:]), form.span))
+    elif name not in _IGNORED:
+        out.append(form)

@@ -1,0 +1,186 @@
+"""Places: `setf`, `setq`, `push`, `pop`, `incf`, `decf` on variables and on
+`car`/`cdr`/`first`.../`nth`/`getf`, `gethash`, `slot-value`, `aref`/`svref`, `value`
+(fluents), defstruct and CLOS accessors, and any function with a `(setf name)`.
+
+A place is its subforms evaluated once into temporaries, a reader and a writer.
+Hash tables, instances and arrays are mutable objects and are updated in place.
+Lists are immutable tuples at run time, so setting a part of a list (`car`, `nth`,
+`getf`, ...) builds the new list and stores it in the enclosing place (the variable
+holding it); another variable that holds the same list does not see the change (in
+Common Lisp it would).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+from seecer.cpl import core as c
+from seecer.cpl.clos import setf_name
+from seecer.cpl.forms import Form, SList, Symbol, head_name, show
+from seecer.cpl.lowering import error, let, nargs, seq, symbol
+from seecer.cpl.scope import Scope
+from seecer.cpl.specials import special
+
+if TYPE_CHECKING:
+    from seecer.cpl.expand import Expander
+
+
+@dataclass
+class Place:
+    """Temporaries to bind first, the reader, and a writer of a value expression
+    (whose value is the value written)."""
+
+    bindings: list[tuple[str, c.Expr]]
+    get: c.Expr
+    set: Callable[[c.Expr], c.Expr]
+
+
+_NTH = {"FIRST": 0, "SECOND": 1, "THIRD": 2, "FOURTH": 3, "FIFTH": 4, "CADR": 1, "CADDR": 2}
+_MUTABLE = {
+    "GETHASH": ("%PUTHASH", 2),
+    "SLOT-VALUE": ("%SET-SLOT-VALUE", 2),
+    "AREF": ("%SET-AREF", 2),
+    "SVREF": ("%SET-AREF", 2),
+}
+
+
+def place(ex: Expander, form: Form, scope: Scope) -> Place:
+    """The place `form` denotes (a located error when it is not one)."""
+    sp = form.span
+    if isinstance(form, Symbol):
+        name = ex.variable(symbol(form, "a variable"), scope)
+        return Place([], c.VarRef(name, sp), lambda v: c.SetVar(name, v, sp))
+    if not isinstance(form, SList) or head_name(form) is None:
+        raise error(f"cannot assign to {show(form)}", form)
+    head = head_name(form)
+    assert head is not None
+    args = form.items[1:]
+    if head in ("CAR", "CDR", "REST", "NTH", "GETF") or head in _NTH:
+        return _list_part(ex, form, head, scope)
+    if head in _MUTABLE:
+        setter, count = _MUTABLE[head]
+        nargs(form, count, 3 if head == "GETHASH" else count)
+        temps = [(ex.fresh("PLACE"), ex.expr(a, scope)) for a in args]
+        refs = tuple(c.VarRef(t, sp) for t, _ in temps)
+        get = c.Call(head, refs, sp)
+        return Place(temps, get, lambda v: c.Call(setter, (*refs[:count], v), sp))
+    if head == "VALUE":
+        nargs(form, 1, 1)
+        tmp = ex.fresh("FLUENT")
+        ref = c.VarRef(tmp, sp)
+        get = c.Call("VALUE", (ref,), sp)
+        return Place(
+            [(tmp, ex.expr(args[0], scope))], get, lambda v: c.Call("%SETF-VALUE", (v, ref), sp)
+        )
+    writer = setf_name(head)
+    if writer in ex.functions:
+        temps = [(ex.fresh("PLACE"), ex.expr(a, scope)) for a in args]
+        refs = tuple(c.VarRef(t, sp) for t, _ in temps)
+        get = c.Call(head, refs, sp)
+        return Place(temps, get, lambda v: c.Call(writer, (v, *refs), sp))
+    raise error(f"cannot assign to {show(form)}: {head} is not a place seecer knows", form)
+
+
+def _list_part(ex: Expander, form: SList, head: str, scope: Scope) -> Place:
+    sp = form.span
+    if head == "NTH":
+        index_form, inner_form = nargs(form, 2, 2)
+        index: c.Expr | None = ex.expr(index_form, scope)
+    elif head == "GETF":
+        inner_form, key_form, *default = nargs(form, 2, 3)
+        index = ex.expr(key_form, scope)
+    else:
+        (inner_form,) = nargs(form, 1, 1)
+        index = c.Const(_NTH[head], sp) if head in _NTH else None
+    inner = place(ex, inner_form, scope)
+    cur = ex.fresh("LIST")
+    temps = [*inner.bindings, (cur, inner.get)]
+    ref = c.VarRef(cur, sp)
+    key = None
+    if index is not None:
+        key = ex.fresh("INDEX")
+        temps.append((key, index))
+    kref = c.VarRef(key, sp) if key is not None else None
+    if head in ("CAR", "CDR", "REST"):
+        get = c.Call("CAR" if head == "CAR" else "CDR", (ref,), sp)
+    elif head == "GETF":
+        get = c.Call("GETF", (ref, kref), sp)  # type: ignore[arg-type]
+    else:
+        get = c.Call("NTH", (kref, ref), sp)  # type: ignore[arg-type]
+
+    def write(value: c.Expr) -> c.Expr:
+        val = ex.fresh("VALUE")
+        vref = c.VarRef(val, sp)
+        if head == "CAR":
+            new = c.Call("CONS", (vref, c.Call("CDR", (ref,), sp)), sp)
+        elif head in ("CDR", "REST"):
+            new = c.Call("CONS", (c.Call("CAR", (ref,), sp), vref), sp)
+        elif head == "GETF":
+            new = c.Call("%PUTF", (ref, kref, vref), sp)  # type: ignore[arg-type]
+        else:
+            new = c.Call("%SET-NTH", (kref, ref, vref), sp)  # type: ignore[arg-type]
+        return c.Let(((val, value),), c.Seq((inner.set(new), vref), sp), sp)
+
+    return Place(temps, get, write)
+
+
+@special("SETF", "SETQ", "PSETF")
+def _setf(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+    args = form.items[1:]
+    name = head_name(form)
+    if len(args) % 2:
+        raise error(f"{name} needs place/value pairs", form)
+    if name == "PSETF":
+        raise error("PSETF is not supported", form)
+    sets: list[c.Expr] = []
+    for target, value in zip(args[::2], args[1::2], strict=True):
+        if name == "SETQ" and not isinstance(target, Symbol):
+            raise error(f"only variables can be assigned with SETQ, not {show(target)}", target)
+        p = place(ex, target, scope)
+        sets.append(let(p.bindings, p.set(ex.expr(value, scope)), target.span))
+    return seq(sets, form.span) if sets else c.NIL
+
+
+@special("PUSH")
+def _push(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+    item, target = nargs(form, 2, 2)
+    sp = form.span
+    p = place(ex, target, scope)
+    if not p.bindings:  # a variable: the item is evaluated before it is read anyway
+        return p.set(c.Call("CONS", (ex.expr(item, scope), p.get), sp))
+    tmp = ex.fresh("ITEM")
+    value = c.Call("CONS", (c.VarRef(tmp, sp), p.get), sp)
+    return c.Let(((tmp, ex.expr(item, scope)), *p.bindings), p.set(value), sp)
+
+
+@special("PUSHNEW")
+def _pushnew(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+    item, target = nargs(form, 2, 2)
+    sp = form.span
+    tmp = ex.fresh("ITEM")
+    p = place(ex, target, scope)
+    ref = c.VarRef(tmp, sp)
+    value = c.Call("ADJOIN", (ref, p.get), sp)
+    return c.Let(((tmp, ex.expr(item, scope)), *p.bindings), p.set(value), sp)
+
+
+@special("POP")
+def _pop(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+    (target,) = nargs(form, 1, 1)
+    sp = form.span
+    p = place(ex, target, scope)
+    tmp = ex.fresh("POP")
+    body = c.Seq((p.set(c.Call("CDR", (p.get,), sp)), c.VarRef(tmp, sp)), sp)
+    return c.Let((*p.bindings, (tmp, c.Call("CAR", (p.get,), sp))), body, sp)
+
+
+@special("INCF", "DECF")
+def _incf(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+    args = nargs(form, 1, 2)
+    sp = form.span
+    p = place(ex, args[0], scope)
+    delta = ex.expr(args[1], scope) if len(args) == 2 else c.Const(1, sp)
+    op = "+" if head_name(form) == "INCF" else "-"
+    return let(p.bindings, p.set(c.Call(op, (p.get, delta), sp)), sp)
