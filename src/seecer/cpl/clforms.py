@@ -105,7 +105,18 @@ def _mv_list(ex: Expander, form: SList, scope: Scope) -> c.Expr:
 def _nth_value(ex: Expander, form: SList, scope: Scope) -> c.Expr:
     n, arg = nargs(form, 2, 2)
     values = c.MultipleValueList(ex.expr(arg, scope), form.span)
-    return c.Call("NTH", (ex.expr(n, scope), values), form.span)
+    index = ex.expr(n, scope)
+    if isinstance(index, c.Const) and isinstance(index.value, int) and index.value >= 0:
+        return _nth(index.value, values, form)
+    return c.Call("NTH", (index, values), form.span)
+
+
+def _nth(i: int, value: c.Expr, where: Form) -> c.Expr:
+    """`(nth i value)` as CAR of CDRs (list functions the symbolic interpreter passes
+    symbolic elements through)."""
+    for _ in range(i):
+        value = c.Call("CDR", (value,), where.span)
+    return c.Call("CAR", (value,), where.span)
 
 
 @special("MULTIPLE-VALUE-BIND")
@@ -118,7 +129,7 @@ def _mv_bind(ex: Expander, form: SList, scope: Scope) -> c.Expr:
     inner = scope
     for i, name in enumerate(names):
         core, inner = ex.bind(inner, symbol(name, "a variable name"))
-        bindings.append((core, c.Call("NTH", (c.Const(i, sp), c.VarRef(tmp, sp)), sp)))
+        bindings.append((core, _nth(i, c.VarRef(tmp, sp), form)))
     return c.Let(tuple(bindings), _body(ex, args[2:], inner, form), sp)
 
 
@@ -294,7 +305,10 @@ def _ignore_errors(ex: Expander, form: SList, scope: Scope) -> c.Expr:
 @special("ERROR")
 def _error(ex: Expander, form: SList, scope: Scope) -> c.Expr:
     args = nargs(form, 1, None)
-    cond = c.Call("%ERROR-OBJECT", ex.exprs(args, scope), form.span)
+    # A message is formatted from concrete arguments; a condition's initargs (and so
+    # its slots) may stay symbolic.
+    helper = "%ERROR-OBJECT" if isinstance(args[0], String) else "%CONDITION-OBJECT"
+    cond = c.Call(helper, ex.exprs(args, scope), form.span)
     return c.Fail(cond, (), form.span)
 
 

@@ -230,7 +230,9 @@ class Interpreter:
         """The function and the spread argument list of an `Apply`."""
         fn = self.eval(e.fn, env)
         args = [self.eval(a, env) for a in e.args]
-        spread = self.concrete(args.pop(), e.span) if args else None
+        spread = args.pop() if args else None
+        if spread is not None and not isinstance(spread, tuple):  # a symbolic list
+            spread = self.concrete(spread, e.span)
         if spread is not None and not isinstance(spread, tuple):
             raise CplError(f"APPLY: the last argument is not a list: {lisp_text(spread)}", e.span)
         return fn, args + list(spread or ())
@@ -393,7 +395,7 @@ class Interpreter:
         raise _Retry(frame.vars[_RETRY_KEY])
 
     def _fail(self, e: c.Fail, env: Env) -> Any:
-        cond = self.eval(e.condition, env)
+        cond = self.concrete(self.eval(e.condition, env), e.span)
         args = tuple(self.eval(a, env) for a in e.args)
         if isinstance(cond, Failure):
             raise CplFailure(cond)

@@ -737,6 +737,7 @@ _TABLE: dict[str, tuple[Callable[..., Any], int, int | None]] = {
     "%STRUCT-REF": (_struct_ref, 3, 3),
     "%HASH-ENTRIES": (_hash_entries, 1, 1),
     "%ERROR-OBJECT": (_error_object, 1, ANY),
+    "%CONDITION-OBJECT": (_error_object, 1, ANY),
     "%MAKE-STRING-STREAM": (_make_string_stream, 0, 0),
     "%STREAM-WRITE": (_stream_write, 2, 2),
     "%STREAM-CONTENTS": (_stream_contents, 1, 1),
@@ -881,6 +882,7 @@ PASS_THROUGH: dict[str, frozenset[int]] = {
     "%STREAM-CONTENTS": frozenset({0}),
     "%MAKE-STRING-STREAM": frozenset(),
     "GENSYM": frozenset({0}),
+    "%CONDITION-OBJECT": frozenset({0}),
 }
 
 #: natives with side effects (a branch calling one is not merged)

@@ -21,16 +21,23 @@ if TYPE_CHECKING:
     from seecer.cpl.interp import Env, Interpreter
 
 
+_TAILS = {c.Values, c.Seq, c.Let, c.If, c.Block, c.Call, c.Apply, c.UnwindProtect}
+
+
 def values_of(interp: Interpreter, e: c.Expr, env: Env) -> tuple:
     """Every value of `e` (a tuple, possibly empty: `(values)`)."""
     from seecer.cpl import interp as ip
 
+    kind = type(e)
+    if kind not in _TAILS:
+        return (interp.eval(e, env),)
     interp.trace.steps += 1
     if interp.trace.steps > interp.max_steps:
         raise StepLimit(f"more than {interp.max_steps} evaluation steps", e.span)
-    kind = type(e)
     if kind is c.Values:
-        items = interp.concrete(interp.eval(e.expr, env), e.span)
+        items = interp.eval(e.expr, env)
+        if items is not None and not isinstance(items, tuple):  # a symbolic list
+            items = interp.concrete(items, e.span)
         try:
             return as_list(items)
         except NativeError as exc:
@@ -74,7 +81,7 @@ def values_of(interp: Interpreter, e: c.Expr, env: Env) -> tuple:
             raise
         interp.eval(e.cleanup, env)
         return values
-    return (interp.eval(e, env),)
+    raise AssertionError(kind)
 
 
 def _call_values(interp: Interpreter, fn: Any, args: list[Any], span: Any) -> tuple:
