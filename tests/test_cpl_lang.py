@@ -207,8 +207,10 @@ def test_defstruct_slots_hold_symbolic_values() -> None:
 
 
 def test_clos_errors_are_located() -> None:
+    # a class no file read defines: make-instance is a function seecer does not know
     e = err("(defclass k () ())\n(defun main () (make-instance 'nope))")
-    assert "unknown class NOPE" in e.message and e.span.line == 2
+    assert "unknown function or unsupported form MAKE-INSTANCE" in e.message
+    assert e.span.line == 2
     e = err("(defmethod m :before ((x integer)) x)\n(defun main () 1)")
     assert "method qualifier :BEFORE is not supported" in e.message
     e = err("(defmethod m ((x integer)) x)\n(defun main () (m :k))")
@@ -365,7 +367,8 @@ DESIGNATORS = """
 (defun main (x y)
   (let ((?arm x) (?extra (if (eq y :c) (list :extra y) nil)))
     (cpl:top-level
-      (with-simulated-robot
+      (with-process-modules-running (pm-a pm-b)
+       (urdf-proj:with-simulated-robot
         (cpl:with-tags
           (:tag move
             (exe:perform (desig:an action (type going) (arm ?arm)
@@ -374,7 +377,7 @@ DESIGNATORS = """
                                    (grippers (left right))
                                    (speed *speed*)
                                    (target (desig:the location (pose (1 2)))))))
-          (exe:perform (desig:all object (type bottle))))))))
+          (exe:perform (desig:all object (type bottle)))))))))
 """
 
 

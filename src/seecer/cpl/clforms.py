@@ -445,14 +445,19 @@ def _with_output_to_string(ex: Expander, form: SList, scope: Scope) -> c.Expr:
     "WITH-SIMULATED-ROBOT",
     "WITH-REAL-ROBOT",
     "WITH-PROJECTION-ENVIRONMENT",
+    "WITH-PROCESS-MODULES-RUNNING",
     "TOP-LEVEL",
 )
 def _wrapper(ex: Expander, form: SList, scope: Scope) -> c.Expr:
     """Wrappers that set up the robot or the task tree: the body runs as it is."""
     args = form.items[1:]
-    if head_name(form) == "WITH-PROJECTION-ENVIRONMENT":
+    if head_name(form) in _SETUP_ARGUMENT:
         args = nargs(form, 1, None)[1:]
     return _body(ex, args, scope, form)
+
+
+#: wrappers whose first argument configures them (process modules, environment)
+_SETUP_ARGUMENT = ("WITH-PROJECTION-ENVIRONMENT", "WITH-PROCESS-MODULES-RUNNING")
 
 
 @special("NAMED-TOP-LEVEL")
@@ -558,7 +563,6 @@ def _wait_for_form(ex: Expander, form: SList, scope: Scope) -> c.Expr:
     "FL-EQ",
     "FL-MEMBER",
     "FL-VALUE-CHANGED",
-    "ON-EVENT",
     "WITH-TASK-SUSPENDED",
     "SUSPEND-PROTECTED",
 )

@@ -605,17 +605,21 @@ def _generic_ref(ex: Expander, form: SList, scope: Scope) -> c.Expr:
 
 @special("MAKE-INSTANCE")
 def _make_instance(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+    """`(make-instance 'class initargs...)` of a class defined in the program calls its
+    constructor; any other make-instance (a class of an unread file, a computed class)
+    is a call of the undefined function MAKE-INSTANCE, like any function seecer does
+    not know."""
     args = nargs(form, 1, None)
     cls = args[0]
     if isinstance(cls, SList) and len(cls.items) == 2 and isinstance(cls.items[0], Symbol):
         if cls.items[0].name == "QUOTE" and isinstance(cls.items[1], Symbol):
-            name = cls.items[1].name
-            known = ex.lang.classes.get(name)
-            if known is None or known.struct:
-                raise error(f"unknown class {name}", cls)
-            head = Symbol(f"%MAKE-{name}", None, form.span)
-            return ex.call(head, args[1:], scope, form)
-    raise error("MAKE-INSTANCE of a class that is not a quoted name is not supported", cls)
+            known = ex.lang.classes.get(cls.items[1].name)
+            if known is not None and not known.struct:
+                head = Symbol(f"%MAKE-{known.name}", None, form.span)
+                return ex.call(head, args[1:], scope, form)
+    head = form.items[0]
+    assert isinstance(head, Symbol)
+    return ex.call(head, args, scope, form)
 
 
 @special("CALL-NEXT-METHOD")

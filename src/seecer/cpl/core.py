@@ -6,7 +6,8 @@ resolved: a local that shadows another visible binding gets a fresh name contain
 program has no shadowing.  Names of globals are kept.
 
 Values held by `Const` are runtime data: int / Fraction, str, True (T), None (NIL),
-`Keyword`, `Symbol` (quoted symbols) and tuples (non-empty quoted lists).
+`Keyword`, `Symbol` (quoted symbols) and tuples (non-empty quoted lists); the CLOS
+lowering also refers to its class and generic-function objects this way.
 """
 
 from __future__ import annotations
