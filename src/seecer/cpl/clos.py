@@ -435,13 +435,15 @@ def defstruct(ex: Expander, form: SList) -> list[Form]:
                         values[1] if len(values) > 1 else None,
                     )
                 )
-        elif key == "PREDICATE":
-            predicate = "" if values and _nil(values[0]) else symbol(values[0], "a name").name
-        elif key == "COPIER":
-            copier = "" if values and _nil(values[0]) else symbol(values[0], "a name").name
-        elif key == "INCLUDE":
+        elif key in ("PREDICATE", "COPIER") and values:
+            name_of = "" if _nil(values[0]) else symbol(values[0], "a name").name
+            if key == "PREDICATE":
+                predicate = name_of
+            else:
+                copier = name_of
+        elif key == "INCLUDE" and values:
             include = symbol(values[0], "a structure name").name
-        elif key not in ("TYPE", "NAMED", "PRINT-FUNCTION", "PRINT-OBJECT"):
+        elif key not in ("TYPE", "NAMED", "PRINT-FUNCTION", "PRINT-OBJECT", "PREDICATE", "COPIER"):
             raise error(f"defstruct option {show(opt)} is not supported", opt)
     if default_constructor:
         constructors.append((f"MAKE-{name}", None))
@@ -600,7 +602,10 @@ def _class(ex: Expander, form: SList, scope: Scope) -> c.Expr:
 @special("%GENERIC")
 def _generic_ref(ex: Expander, form: SList, scope: Scope) -> c.Expr:
     (name,) = nargs(form, 1, 1)
-    return c.Const(ex.lang.generics[symbol(name, "a name").name], form.span)  # type: ignore[arg-type]
+    generic = ex.lang.generics.get(symbol(name, "a name").name)
+    if generic is None:
+        raise error(f"unknown generic function {show(name)}", name)
+    return c.Const(generic, form.span)  # type: ignore[arg-type]
 
 
 @special("MAKE-INSTANCE")
