@@ -442,3 +442,43 @@ def test_common_lisp_library_functions() -> None:
         (2, 3),
     )
     assert concrete('(defun main () (intern "X"))') == Symbol("X")
+
+
+MALFORMED = [
+    "(defstruct (p (:include)))",
+    "(defstruct (p (:include q)) a)",
+    "(defclass c () ((a :initarg)))",
+    "(defclass c () ((a :initarg 1)))",
+    "(defmethod m ((x (eql a))) x)",
+    "(defmethod m ((x (foo bar))) x)",
+    "(defmethod m (x) x)\n(defmethod m (x y) x)",
+    "(define-condition c (error) ((a :reader)))",
+    "(defmacro m (&whole) 1)",
+    "(defmacro m () (car 5))\n(defun f () (m))",
+    "(defmacro m () 1.5)\n(defun f () (m 1))",
+    "(defun f (&key ((:a))) 1)",
+    "(defun f (&optional (a 1 2 3)) 1)",
+    "(defun f (&key &key) 1)",
+    "(defun f ((a b)) 1)",
+    "(defun f () (flet ((f)) 1))",
+    "(defun f () (labels ((f (x) (f))) (f 1)))",
+    "(defun f () (handler-case 1 ((or a b) () 1)))",
+    "(defun f () (handler-case 1 (error (a b) 1)))",
+    "(defun f () (with-output-to-string (s t)))",
+    '(defun f () (format x "~a" 1))',
+    "(defun f () (setf (nth 1) 1))",
+    "(defun f () (an action (desig:when t)))",
+    "(defun f () (call-next-method))",
+    "(defun f () (%generic x))",
+    "(defun f () (loop for (a b) = 1 do (print a)))",
+    "(defun f () (reduce #'+ '(1) :bad 1))",
+    "(progn (defun f () 1) (defun f () 2))",
+]
+
+
+@pytest.mark.parametrize("text", MALFORMED)
+def test_malformed_forms_are_located_errors(text: str) -> None:
+    with pytest.raises(CplError) as info:
+        p = program(text)
+        run(p, "f", [], _Recorder())
+    assert info.value.span is not None and info.value.span.file == "lang.lisp"
