@@ -280,7 +280,7 @@ CONDITIONS = """
 (defun check (v) (if (eq v :b) (error 'bad-input :what v) v))
 (defun main (x y)
   (let ((log nil))
-    (list (handler-case (check x) (bad-input (e) (list :bad (what e))))
+    (list (handler-case (check x) ((or type-error bad-input) (e) (list :bad (what e))))
           (handler-case (progn (unwind-protect (check x) (push :cleanup log)) :fine)
             (error () :failed))
           log
@@ -300,6 +300,16 @@ def test_conditions_and_typecase_on_symbolic_values() -> None:
         Keyword("KW"),
         (Keyword("KEY"), B),
     )
+
+
+def test_failure_handling_with_an_or_type() -> None:
+    text = """(defun main (k)
+                (with-failure-handling (((or low-failure high-failure) (e)
+                                          (return (list :caught e))))
+                  (cpl:fail k)))"""
+    assert concrete(text, Symbol("HIGH-FAILURE"))[0] == Keyword("CAUGHT")
+    trace = run(program(text), "main", [Symbol("OTHER-FAILURE")], _Recorder())
+    assert trace.failure is not None and trace.failure.type == "OTHER-FAILURE"
 
 
 def test_uncaught_error_and_assert_escape_as_failures() -> None:
@@ -462,7 +472,7 @@ MALFORMED = [
     "(defun f ((a b)) 1)",
     "(defun f () (flet ((f)) 1))",
     "(defun f () (labels ((f (x) (f))) (f 1)))",
-    "(defun f () (handler-case 1 ((or a b) () 1)))",
+    "(defun f () (handler-case 1 ((and a b) () 1)))",
     "(defun f () (handler-case 1 (error (a b) 1)))",
     "(defun f () (with-output-to-string (s t)))",
     '(defun f () (format x "~a" 1))',

@@ -23,6 +23,7 @@ from seecer.cpl.lowering import datum, error, let, nargs, slist, symbol
 from seecer.cpl.natives import NativeError, truthy
 from seecer.cpl.scope import Scope
 from seecer.cpl.specials import SPECIALS, special
+from seecer.cpl.values import condition_type
 
 if TYPE_CHECKING:
     from seecer.cpl.expand import Expander
@@ -223,12 +224,6 @@ def _unwind_protect(ex: Expander, form: SList, scope: Scope) -> c.Expr:
 # ---------------------------------------------------------------- conditions
 
 
-def _condition_type(form: Form) -> str:
-    if isinstance(form, Symbol):
-        return "CONDITION" if form.name == "T" else form.name
-    raise error(f"condition type {show(form)} is not supported (a symbol is)", form)
-
-
 @special("HANDLER-CASE")
 def _handler_case(ex: Expander, form: SList, scope: Scope) -> c.Expr:
     """Run the form; the first clause whose type matches a signalled condition runs
@@ -250,7 +245,7 @@ def _handler_case(ex: Expander, form: SList, scope: Scope) -> c.Expr:
             continue
         clauses.append((len(clauses), clause))
     for i, clause in reversed(clauses):
-        ctype = _condition_type(clause.items[0])
+        ctype = condition_type(clause.items[0])
         names = () if _is_nil(clause.items[1]) else slist(clause.items[1], "(var)").items
         if len(names) > 1:
             raise error("handler-case clause takes one variable", clause.items[1])

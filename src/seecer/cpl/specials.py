@@ -24,6 +24,7 @@ from seecer.cpl.forms import (
 )
 from seecer.cpl.lowering import and_, datum, error, let, nargs, seq, slist, symbol
 from seecer.cpl.scope import Scope
+from seecer.cpl.values import condition_type
 
 if TYPE_CHECKING:
     from seecer.cpl.expand import Expander
@@ -469,7 +470,7 @@ def _wfh(ex: Expander, form: SList, scope: Scope) -> c.Expr:
         items = slist(clause, "a clause (condition-type (var) body...)").items
         if len(items) < 2:
             raise error("failure clause must be (condition-type (var) body...)", clause)
-        ctype = symbol(items[0], "a condition type").name
+        ctype = condition_type(items[0])
         lambda_list = () if _is_nil(items[1]) else slist(items[1], "(var)").items
         if len(lambda_list) > 1:
             raise error("failure clause takes one variable", items[1])

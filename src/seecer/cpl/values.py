@@ -10,7 +10,8 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Any
 
-from seecer.cpl.forms import Keyword, Symbol
+from seecer.cpl.errors import CplError
+from seecer.cpl.forms import Keyword, SList, Symbol, show
 
 #: condition type -> parent type (CL and CPL); unknown types count as plan failures
 CONDITION_PARENTS: dict[str, str] = {
@@ -35,8 +36,23 @@ CONDITION_PARENTS: dict[str, str] = {
 }
 
 
+def condition_type(form: Any) -> str:
+    """A handler clause's condition type: a symbol, T (any condition) or `(or ...)`
+    of those, kept as the names joined by `|` (which no symbol is read with)."""
+    if isinstance(form, Symbol) and form.name != "NIL":
+        return "CONDITION" if form.name == "T" else form.name
+    if isinstance(form, SList) and len(form.items) > 1:
+        head = form.items[0]
+        if isinstance(head, Symbol) and head.name == "OR":
+            return "|".join(condition_type(item) for item in form.items[1:])
+    raise CplError(f"expected a condition type, got {show(form)}", form.span)
+
+
 def condition_isa(ctype: str, ancestor: str) -> bool:
-    """Whether a condition of type `ctype` is handled by a clause for `ancestor`."""
+    """Whether a condition of type `ctype` is handled by a clause for `ancestor`
+    (`A|B`: either)."""
+    if "|" in ancestor:
+        return any(condition_isa(ctype, a) for a in ancestor.split("|"))
     seen = set()
     current: str | None = ctype
     while current is not None and current not in seen:
