@@ -225,7 +225,7 @@ def test_program_definitions() -> None:
         ),
         ("(defun f () (return 1))", "RETURN outside a loop", 1, 13),
         ("(defun f () (retry))", "RETRY outside", 1, 13),
-        ("(defun f (l) (setf (foo l) 1))", "cannot assign to (FOO L)", 1, 20),
+        ("(defun f (l) (setf (car l 1) 1))", "CAR expects 1 arguments", 1, 20),
         ("(defun f () (a thing (type x)))", "unknown designator kind THING", 1, 16),
         ("(defun f () (an action (type)))", "designator property must be (key value)", 1, 24),
         ("(defparameter *x* 1)\n(defun f () (let ((*x* 2)) *x*))", "cannot bind global", 2, 20),

@@ -268,9 +268,19 @@ def test_setf_of_list_places() -> None:
     assert results[0] == ((A, C, 2, C), (Keyword("Q"), A, Keyword("P"), 5), A, (C, 2, C))
 
 
-def test_setf_of_an_unknown_place_is_located() -> None:
+def test_setf_of_an_unknown_place() -> None:
+    # a function no file defines: reading and writing it are calls of unknown functions
     e = err("(defun main (l)\n  (setf (frob l) 1))", None)
-    assert "cannot assign to (FROB L)" in e.message and e.span.line == 2
+    assert "unknown function or unsupported form %SETF-FROB" in e.message
+    assert e.span.line == 2
+    text = "(defun frob (l) (car l))\n(defun main (l)\n  (setf (frob l) 1))"
+    e = err(text, None)
+    assert "cannot assign to (FROB L): FROB is not a place" in e.message
+    text = """(defun frob (l) (car l))
+              (defun (setf frob) (v l) (list :set v l))
+              (defun main (l) (list (setf (frob l) 1) (incf (frob l) 2)))"""
+    # as in Common Lisp, the value of such a setf is what the setf function returns
+    assert concrete(text, (5,)) == ((Keyword("SET"), 1, (5,)), (Keyword("SET"), 7, (5,)))
 
 
 # ---------------------------------------------------------------- control and conditions

@@ -17,11 +17,12 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 from seecer.cpl import core as c
+from seecer.cpl.builtins import BUILTINS
 from seecer.cpl.clos import setf_name
 from seecer.cpl.forms import Form, SList, Symbol, head_name, show
 from seecer.cpl.lowering import error, let, nargs, seq, symbol
 from seecer.cpl.scope import Scope
-from seecer.cpl.specials import special
+from seecer.cpl.specials import SPECIALS, special
 
 if TYPE_CHECKING:
     from seecer.cpl.expand import Expander
@@ -33,8 +34,12 @@ class Place:
     (whose value is the value written)."""
 
     bindings: list[tuple[str, c.Expr]]
-    get: c.Expr
+    read: Callable[[], c.Expr]
     set: Callable[[c.Expr], c.Expr]
+
+    def get(self) -> c.Expr:
+        """The reader (built only when the place is read: `setf` never reads)."""
+        return self.read()
 
 
 _NTH = {"FIRST": 0, "SECOND": 1, "THIRD": 2, "FOURTH": 3, "FIFTH": 4, "CADR": 1, "CADDR": 2}
@@ -51,7 +56,7 @@ def place(ex: Expander, form: Form, scope: Scope) -> Place:
     sp = form.span
     if isinstance(form, Symbol):
         name = ex.variable(symbol(form, "a variable"), scope)
-        return Place([], c.VarRef(name, sp), lambda v: c.SetVar(name, v, sp))
+        return Place([], lambda: c.VarRef(name, sp), lambda v: c.SetVar(name, v, sp))
     if not isinstance(form, SList) or head_name(form) is None:
         raise error(f"cannot assign to {show(form)}", form)
     head = head_name(form)
@@ -65,22 +70,48 @@ def place(ex: Expander, form: Form, scope: Scope) -> Place:
         temps = [(ex.fresh("PLACE"), ex.expr(a, scope)) for a in args]
         refs = tuple(c.VarRef(t, sp) for t, _ in temps)
         get = c.Call(head, refs, sp)
-        return Place(temps, get, lambda v: c.Call(setter, (*refs[:count], v), sp))
+        return Place(temps, lambda: get, lambda v: c.Call(setter, (*refs[:count], v), sp))
     if head == "VALUE":
         nargs(form, 1, 1)
         tmp = ex.fresh("FLUENT")
         ref = c.VarRef(tmp, sp)
         get = c.Call("VALUE", (ref,), sp)
         return Place(
-            [(tmp, ex.expr(args[0], scope))], get, lambda v: c.Call("%SETF-VALUE", (v, ref), sp)
+            [(tmp, ex.expr(args[0], scope))],
+            lambda: get,
+            lambda v: c.Call("%SETF-VALUE", (v, ref), sp),
         )
     writer = setf_name(head)
     if writer in ex.functions:
         temps = [(ex.fresh("PLACE"), ex.expr(a, scope)) for a in args]
         refs = tuple(c.VarRef(t, sp) for t, _ in temps)
         get = c.Call(head, refs, sp)
-        return Place(temps, get, lambda v: c.Call(writer, (v, *refs), sp))
-    raise error(f"cannot assign to {show(form)}: {head} is not a place seecer knows", form)
+        return Place(temps, lambda: get, lambda v: c.Call(writer, (v, *refs), sp))
+    if head in ex.functions or head in BUILTINS or head in SPECIALS or head in ex.lang.macros:
+        raise error(f"cannot assign to {show(form)}: {head} is not a place seecer knows", form)
+    return _unknown_place(ex, form, scope)
+
+
+def _unknown_place(ex: Expander, form: SList, scope: Scope) -> Place:
+    """`(setf (f args...) v)` of a function no file defines (`btr:joint-state`): reading
+    calls `f`, writing calls its setf function `%SETF-F`, both functions seecer does
+    not know (externals, once those exist)."""
+    sp = form.span
+    head = form.items[0]
+    assert isinstance(head, Symbol)
+    temps = [(ex.fresh("PLACE"), ex.expr(a, scope)) for a in form.items[1:]]
+    inner = scope
+    for t, _ in temps:
+        inner = inner.with_var(t, t)
+    arg_forms = [Symbol(t, None, sp) for t, _ in temps]
+    writer = Symbol(setf_name(head.name), head.package, head.span)
+
+    def write(value: c.Expr) -> c.Expr:
+        val = ex.fresh("VALUE")
+        call = ex.call(writer, [Symbol(val, None, sp), *arg_forms], inner.with_var(val, val), form)
+        return c.Let(((val, value),), call, sp)  # the value is the setf function's
+
+    return Place(temps, lambda: ex.call(head, arg_forms, inner, form), write)
 
 
 def _list_part(ex: Expander, form: SList, head: str, scope: Scope) -> Place:
@@ -96,7 +127,7 @@ def _list_part(ex: Expander, form: SList, head: str, scope: Scope) -> Place:
         index = c.Const(_NTH[head], sp) if head in _NTH else None
     inner = place(ex, inner_form, scope)
     cur = ex.fresh("LIST")
-    temps = [*inner.bindings, (cur, inner.get)]
+    temps = [*inner.bindings, (cur, inner.get())]
     ref = c.VarRef(cur, sp)
     key = None
     if index is not None:
@@ -123,7 +154,7 @@ def _list_part(ex: Expander, form: SList, head: str, scope: Scope) -> Place:
             new = c.Call("%SET-NTH", (kref, ref, vref), sp)  # type: ignore[arg-type]
         return c.Let(((val, value),), c.Seq((inner.set(new), vref), sp), sp)
 
-    return Place(temps, get, write)
+    return Place(temps, lambda: get, write)
 
 
 @special("SETF", "SETQ", "PSETF")
@@ -149,9 +180,9 @@ def _push(ex: Expander, form: SList, scope: Scope) -> c.Expr:
     sp = form.span
     p = place(ex, target, scope)
     if not p.bindings:  # a variable: the item is evaluated before it is read anyway
-        return p.set(c.Call("CONS", (ex.expr(item, scope), p.get), sp))
+        return p.set(c.Call("CONS", (ex.expr(item, scope), p.get()), sp))
     tmp = ex.fresh("ITEM")
-    value = c.Call("CONS", (c.VarRef(tmp, sp), p.get), sp)
+    value = c.Call("CONS", (c.VarRef(tmp, sp), p.get()), sp)
     return c.Let(((tmp, ex.expr(item, scope)), *p.bindings), p.set(value), sp)
 
 
@@ -162,7 +193,7 @@ def _pushnew(ex: Expander, form: SList, scope: Scope) -> c.Expr:
     tmp = ex.fresh("ITEM")
     p = place(ex, target, scope)
     ref = c.VarRef(tmp, sp)
-    value = c.Call("ADJOIN", (ref, p.get), sp)
+    value = c.Call("ADJOIN", (ref, p.get()), sp)
     return c.Let(((tmp, ex.expr(item, scope)), *p.bindings), p.set(value), sp)
 
 
@@ -172,8 +203,8 @@ def _pop(ex: Expander, form: SList, scope: Scope) -> c.Expr:
     sp = form.span
     p = place(ex, target, scope)
     tmp = ex.fresh("POP")
-    body = c.Seq((p.set(c.Call("CDR", (p.get,), sp)), c.VarRef(tmp, sp)), sp)
-    return c.Let((*p.bindings, (tmp, c.Call("CAR", (p.get,), sp))), body, sp)
+    body = c.Seq((p.set(c.Call("CDR", (p.get(),), sp)), c.VarRef(tmp, sp)), sp)
+    return c.Let((*p.bindings, (tmp, c.Call("CAR", (p.get(),), sp))), body, sp)
 
 
 @special("INCF", "DECF")
@@ -183,4 +214,4 @@ def _incf(ex: Expander, form: SList, scope: Scope) -> c.Expr:
     p = place(ex, args[0], scope)
     delta = ex.expr(args[1], scope) if len(args) == 2 else c.Const(1, sp)
     op = "+" if head_name(form) == "INCF" else "-"
-    return let(p.bindings, p.set(c.Call(op, (p.get, delta), sp)), sp)
+    return let(p.bindings, p.set(c.Call(op, (p.get(), delta), sp)), sp)
