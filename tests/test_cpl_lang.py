@@ -419,6 +419,10 @@ def test_cram_designators_and_wrappers() -> None:
     world = _Recorder()
     run(program(DESIGNATORS), "main", [B, 1], world)
     assert list(world.performed[0]) == ["kind", "type", "arm", "grippers", "speed", "target"]
+    text = "(defun main (?props) (exe:perform (an action (type going) ?props)))"
+    world = _Recorder()
+    run(program(text), "main", [((Keyword("ARM"), A), (Keyword("SIDE"), B))], world)
+    assert world.performed == [{"kind": "action", "type": ":GOING", "arm": ":A", "side": ":B"}]
 
 
 FLUENTS = """

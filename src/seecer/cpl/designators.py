@@ -2,8 +2,8 @@
 `all` and `the` (the quantifier does not change what seecer does with it).
 
 A property is `(key value)`, `(desig:when test (key value))` (present only when the
-test is true), or a `?variable` whose value is a whole `(key value)` list (absent when
-NIL).  In a value, as in CRAM: `?x` and global variables are evaluated, other symbols
+test is true), or a `?variable` whose value is a `(key value)` list or a list of them
+(absent when NIL).  In a value, as in CRAM: `?x` and global variables are evaluated, other symbols
 are keywords, a nested designator form is a designator, and a list is data whose
 elements are read the same way (`(gripper (left right))` is the list `(:left
 :right)`), unless its head is a function, macro or special form seecer knows: then
@@ -159,10 +159,13 @@ def _splice(desig: Any, index: Any, prop: Any) -> Any:
     if prop is None:
         return desig
     items = as_list(prop)
-    if len(items) != 2 or not isinstance(items[0], Keyword | Symbol):
-        raise NativeError(f"a ?variable property must hold (key value), not {lisp_text(prop)}")
+    pairs = [as_list(p) for p in items] if isinstance(items[0], tuple) else [items]
     props = list(desig.props)
-    props.insert(index, (items[0].name, items[1]))
+    for i, pair in enumerate(pairs):
+        if len(pair) != 2 or not isinstance(pair[0], Keyword | Symbol):
+            shown = lisp_text(prop)
+            raise NativeError(f"a ?variable property must hold (key value) pairs, not {shown}")
+        props.insert(index + i, (pair[0].name, pair[1]))
     return DesignatorValue(desig.kind, tuple(props))
 
 
