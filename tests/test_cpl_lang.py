@@ -506,3 +506,14 @@ def test_malformed_forms_are_located_errors(text: str) -> None:
         p = program(text)
         run(p, "f", [], _Recorder())
     assert info.value.span is not None and info.value.span.file == "lang.lisp"
+
+
+def test_return_from_a_pure_branch_still_merges() -> None:
+    # return-from passes multiple values, but a form that returns one value is
+    # evaluated as before, so a branch on a symbolic test merges instead of splitting
+    text = "(defun main (x) (return-from main (if (eq x :a) 1 2)))"
+    result = undecided(text, (A, B))
+    assert is_symbolic(result)
+    assert agree(text, (A, B)) == [1, 2]
+    text = "(defun main (x) (return-from main (if (eq x :a) (values 1 2) 3)))"
+    assert agree(text, (A, B)) == [1, 3]

@@ -29,8 +29,8 @@ def values_of(interp: Interpreter, e: c.Expr, env: Env) -> tuple:
     from seecer.cpl import interp as ip
 
     kind = type(e)
-    if kind not in _TAILS:
-        return (interp.eval(e, env),)
+    if kind not in _TAILS or not may_return_values(e, interp.program, _memo(interp)):
+        return (interp.eval(e, env),)  # (the symbolic interpreter may merge its branches)
     interp.trace.steps += 1
     if interp.trace.steps > interp.max_steps:
         raise StepLimit(f"more than {interp.max_steps} evaluation steps", e.span)
@@ -82,6 +82,62 @@ def values_of(interp: Interpreter, e: c.Expr, env: Env) -> tuple:
         interp.eval(e.cleanup, env)
         return values
     raise AssertionError(kind)
+
+
+def _memo(interp: Interpreter) -> dict[int, bool]:
+    memo = interp.__dict__.get("_values_memo")
+    if memo is None:
+        memo = interp.__dict__["_values_memo"] = {}
+    return memo
+
+
+def may_return_values(e: c.Expr, program: c.Program, memo: dict[int, bool]) -> bool:
+    """Whether `e` can return other than exactly one value (static, conservative:
+    a call of a function value or a recursive function may)."""
+    key = id(e)
+    known = memo.get(key)
+    if known is not None:
+        return known
+    memo[key] = True  # a recursive function: assume it may
+    result = _may(e, program, memo)
+    memo[key] = result
+    return result
+
+
+def _may(e: c.Expr, program: c.Program, memo: dict[int, bool]) -> bool:
+    kind = type(e)
+    if kind is c.Values or kind is c.Apply:
+        return True
+    if kind is c.Seq:
+        return bool(e.exprs) and may_return_values(e.exprs[-1], program, memo)
+    if kind is c.Let:
+        return may_return_values(e.body, program, memo)
+    if kind is c.If:
+        return may_return_values(e.then, program, memo) or may_return_values(e.else_, program, memo)
+    if kind is c.UnwindProtect:
+        return may_return_values(e.body, program, memo)
+    if kind is c.Block:
+        return may_return_values(e.body, program, memo) or _returns_values(e.body, program, memo)
+    if kind is c.Call:
+        if not isinstance(e.fn, str):
+            return True
+        fn = program.functions.get(e.fn)
+        if fn is not None:
+            return may_return_values(fn.body, program, memo)
+        return e.fn in MULTIPLE_VALUES
+    return False
+
+
+def _returns_values(e: object, program: c.Program, memo: dict[int, bool]) -> bool:
+    """A return-from inside `e` whose value may be several values."""
+    if isinstance(e, c.ReturnFrom):
+        return may_return_values(e.value, program, memo)
+    if isinstance(e, tuple):
+        return any(_returns_values(x, program, memo) for x in e)
+    fields = getattr(e, "__dataclass_fields__", None)
+    if fields is None or isinstance(e, c.Lambda):
+        return False
+    return any(_returns_values(getattr(e, f), program, memo) for f in fields if f != "span")
 
 
 def _call_values(interp: Interpreter, fn: Any, args: list[Any], span: Any) -> tuple:
