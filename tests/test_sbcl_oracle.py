@@ -117,6 +117,9 @@ HAND_WRITTEN = {
           (format t "~a~%" (loop named outer for x in '(1 2 3)
                                  do (when (= x 2) (return-from outer (* x 100)))))
           (format t "~a~%" (loop repeat 3 count t))
+          (format t "~a~%" (loop for ch across (vector 1 2 3) collect (* ch 2)))
+          (format t "~a~%" (mapcar 'abs '(-1 2 -3)))
+          (format t "~a~%" (funcall 'max 1 5 2))
           (format t "~a~%" (let ((n 0)) (dotimes (i 4 n) (incf n i)))))
     """,
     "macros": """

@@ -285,8 +285,9 @@ class Interpreter:
         return self.apply(fn, args, e.span)
 
     def apply(self, fn: Any, args: list[Any], span: Span | None) -> Any:
-        """Apply a function name, `FunctionValue` or `Closure` to argument values."""
-        if isinstance(fn, FunctionValue):
+        """Apply a function name, `FunctionValue` or `Closure` to argument values
+        (a quoted symbol names its global function, as in `(funcall 'f x)`)."""
+        if isinstance(fn, FunctionValue | Symbol):
             fn = fn.name
         if isinstance(fn, str):
             if fn in self.program.functions:

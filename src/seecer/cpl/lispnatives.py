@@ -381,6 +381,19 @@ def _concatenate(result_type: Any, *parts: Any) -> Any:
     raise NativeError(f"CONCATENATE into {lisp_text(result_type)} is not supported")
 
 
+def _coerce(value: Any, result_type: Any) -> Any:
+    name = result_type.name if isinstance(result_type, Symbol | Keyword) else None
+    if name == "LIST":
+        return lisp_list(_sequence(value))
+    if name in ("VECTOR", "SIMPLE-VECTOR", "ARRAY"):
+        return LispVector(list(_sequence(value)))
+    if name == "STRING" and isinstance(value, str):
+        return value
+    if name in ("FLOAT", "SINGLE-FLOAT", "DOUBLE-FLOAT", "NUMBER", "REAL"):
+        return _num(value)
+    raise NativeError(f"COERCE to {lisp_text(result_type)} is not supported")
+
+
 def _string_part(p: Any) -> str:
     if isinstance(p, str):
         return p
@@ -815,6 +828,7 @@ _TABLE: dict[str, tuple[Callable[..., Any], int, int | None]] = {
     "STRING<": (_string_compare(lambda a, b: a < b), 2, 2),
     "STRING>": (_string_compare(lambda a, b: a > b), 2, 2),
     "CONCATENATE": (_concatenate, 1, ANY),
+    "COERCE": (_coerce, 2, 2),
     "PARSE-INTEGER": (_parse_integer, 1, 1),
     "PRINC-TO-STRING": (lambda x: lisp_text(x, escape=False), 1, 1),
     "PRIN1-TO-STRING": (lambda x: lisp_text(x), 1, 1),

@@ -212,9 +212,9 @@ class _Parser:
             self.bind(var_form, init)
             return
         how = self.word()
-        if how == "IN":
+        if how in ("IN", "ACROSS"):
             self.i += 1
-            self.for_in(var_form, sp)
+            self.for_in(var_form, sp, across=how == "ACROSS")
         elif how == "ON":
             self.i += 1
             lst = self.expr()
@@ -240,9 +240,11 @@ class _Parser:
         else:
             raise error(f"LOOP: unsupported FOR clause after {show(var_form)}", var_form)
 
-    def for_in(self, var_form: Form, sp: Span) -> None:
+    def for_in(self, var_form: Form, sp: Span, across: bool = False) -> None:
         st = self.st
         lst = self.expr()
+        if across:  # a vector or string: its elements as a list
+            lst = c.Call("COERCE", (lst, c.Const(Symbol("LIST"), sp)), sp)
         if self.word() == "BY":
             raise error("LOOP: FOR ... IN ... BY is not supported", self.peek() or self.form)
         tmp = self.ex.fresh("LIST")
