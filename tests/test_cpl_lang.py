@@ -517,3 +517,73 @@ def test_return_from_a_pure_branch_still_merges() -> None:
     assert agree(text, (A, B)) == [1, 2]
     text = "(defun main (x) (return-from main (if (eq x :a) (values 1 2) 3)))"
     assert agree(text, (A, B)) == [1, 3]
+
+
+# ---------------------------------------------------------------- a whole plan
+
+SUPER = __import__("pathlib").Path(__file__).resolve().parents[1] / "examples" / "supermarket"
+
+REWRITES = [
+    ("(defun go-to (?pose)\n", "(defun go-to (&key ((:pose ?pose)) (speed 1 speed-p))\n"),
+    ("(go-to ?detection-pose)", "(go-to :pose ?detection-pose)"),
+    ("(go-to ?grasp-pose)", "(go-to :pose ?grasp-pose :speed 2)"),
+    ("(go-to ?grasp-pose-left)", "(go-to :pose ?grasp-pose-left)"),
+    ("(go-to ?grasp-pose-right)", "(go-to :pose ?grasp-pose-right)"),
+    ("(go-to ?table-pose)", "(go-to :pose ?table-pose)"),
+    (
+        "(push (list ?article ?position) detected)",
+        "(push (make-entry :what ?article :place ?position) detected)",
+    ),
+    (
+        "(defun collect-articles (articles)",
+        "(defstruct entry what place)\n"
+        "(defmacro for-each ((var list) &body body) `(dolist (,var ,list) ,@body))\n"
+        "(defun collect-articles (articles)",
+    ),
+    (
+        "(dolist (entry detected)\n"
+        "      (move-object (first entry) (second entry) (map-pose -3.1 y 0.75 *facing-shelf*))",
+        "(for-each (entry detected)\n"
+        "      (flet ((destination () (map-pose -3.1 y 0.75 *facing-shelf*)))\n"
+        "        (move-object (entry-what entry) (entry-place entry) (destination)))",
+    ),
+    (
+        "(defun main ()\n  (collect-articles *articles*))",
+        "(defun main ()\n  (cpl:top-level (with-simulated-robot"
+        " (handler-case (collect-articles *articles*) (simple-error (e) (error e))))))",
+    ),
+]
+
+
+def _rewritten(name: str, tmp: Any) -> str:
+    text = (SUPER / name).read_text(encoding="utf-8")
+    for old, new in REWRITES:
+        assert old in text, old
+        text = text.replace(old, new)
+    path = tmp / name
+    path.write_text(text, encoding="utf-8")
+    return str(path)
+
+
+@pytest.mark.parametrize(
+    ("name", "safe"), [("shopping_demo.lisp", True), ("shopping_demo_mod1.lisp", False)]
+)
+def test_shopping_demo_written_with_common_lisp_constructs(name: str, safe: bool, tmp_path) -> None:
+    """The Shopping Demo (and a mutant) with &key, defstruct, a macro, flet,
+    handler-case and CRAM wrappers: the same verdict, paths and solver calls."""
+    from seecer.dec.reasoner import load_domain
+    from seecer.verify.binding import Binding
+    from seecer.verify.plan import PlanOptions, PlanVerifier, load_plan
+    from seecer.verify.sequence import Verdict
+
+    dom = load_domain(str(SUPER / "shopping.e"))
+    binding = Binding.load(str(SUPER / "binding.toml"))
+
+    def verify(path: str):
+        return PlanVerifier(load_plan(path), dom, binding, PlanOptions()).run()
+
+    original = verify(str(SUPER / name))
+    rewritten = verify(_rewritten(name, tmp_path))
+    assert rewritten.verdict is (Verdict.SAFE if safe else Verdict.UNSAFE)
+    assert rewritten.verdict is original.verdict
+    assert (rewritten.paths, rewritten.solver_calls) == (original.paths, original.solver_calls)
