@@ -22,7 +22,7 @@ from seecer.cpl.lispnatives import register
 from seecer.cpl.lowering import datum, error, let, nargs, slist, symbol
 from seecer.cpl.natives import NativeError, truthy
 from seecer.cpl.scope import Scope
-from seecer.cpl.specials import SPECIALS, special
+from seecer.cpl.specials import SPECIALS, Special, special
 from seecer.cpl.values import condition_type
 
 if TYPE_CHECKING:
@@ -391,7 +391,7 @@ def _write(
     return c.Let(((tmp, dest), *zip(values, exprs, strict=True)), body, sp)
 
 
-def _stream_output(control: str, returns_arg: bool) -> object:
+def _stream_output(control: str, returns_arg: bool) -> Special:
     def expand(ex: Expander, form: SList, scope: Scope) -> c.Expr:
         args = nargs(form, 0 if not returns_arg else 1, 2 if returns_arg else 1)
         sp = form.span
@@ -417,7 +417,7 @@ for _name, _control, _returns in (
     ("WRITE-LINE", "~a~%", True),
     ("TERPRI", "~%", False),
 ):
-    SPECIALS[_name] = _stream_output(_control, _returns)  # type: ignore[assignment]
+    SPECIALS[_name] = _stream_output(_control, _returns)
 
 
 @special("WITH-OUTPUT-TO-STRING")

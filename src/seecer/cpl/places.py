@@ -133,13 +133,13 @@ def _list_part(ex: Expander, form: SList, head: str, scope: Scope) -> Place:
     if index is not None:
         key = ex.fresh("INDEX")
         temps.append((key, index))
-    kref = c.VarRef(key, sp) if key is not None else None
+    kref: c.Expr = c.VarRef(key, sp) if key is not None else c.NIL
     if head in ("CAR", "CDR", "REST"):
         get = c.Call("CAR" if head == "CAR" else "CDR", (ref,), sp)
     elif head == "GETF":
-        get = c.Call("GETF", (ref, kref), sp)  # type: ignore[arg-type]
+        get = c.Call("GETF", (ref, kref), sp)
     else:
-        get = c.Call("NTH", (kref, ref), sp)  # type: ignore[arg-type]
+        get = c.Call("NTH", (kref, ref), sp)
 
     def write(value: c.Expr) -> c.Expr:
         val = ex.fresh("VALUE")
@@ -149,9 +149,9 @@ def _list_part(ex: Expander, form: SList, head: str, scope: Scope) -> Place:
         elif head in ("CDR", "REST"):
             new = c.Call("CONS", (c.Call("CAR", (ref,), sp), vref), sp)
         elif head == "GETF":
-            new = c.Call("%PUTF", (ref, kref, vref), sp)  # type: ignore[arg-type]
+            new = c.Call("%PUTF", (ref, kref, vref), sp)
         else:
-            new = c.Call("%SET-NTH", (kref, ref, vref), sp)  # type: ignore[arg-type]
+            new = c.Call("%SET-NTH", (kref, ref, vref), sp)
         return c.Let(((val, value),), c.Seq((inner.set(new), vref), sp), sp)
 
     return Place(temps, lambda: get, write)
