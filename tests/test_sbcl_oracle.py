@@ -102,7 +102,10 @@ HAND_WRITTEN = {
           (format t "~a~%" (with-output-to-string (s) (format s "x=~a" 1) (princ :y s)))
           (format t "~a ~s~%" :key :key)
           (format t "~a~%" (symbol-name 'foo))
-          (format t "~a~%" (parse-integer "123")))
+          (format t "~a~%" (parse-integer "123"))
+          (format t "~a ~a~%" (write-to-string :k) (write-to-string "s" :escape nil))
+          (format t "~a ~a~%" (search "lo" "hello") (search '(2 3) '(1 2 3)))
+          (format t "~a~%" (map 'list #'+ '(1 2) '(10 20))))
     """,
     "loop": """
         (defun main ()

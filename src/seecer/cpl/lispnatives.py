@@ -402,6 +402,23 @@ def _string_part(p: Any) -> str:
     raise NativeError(f"CONCATENATE: {lisp_text(p)} is not a string")
 
 
+def _write_to_string(x: Any, *options: Any) -> str:
+    opts = dict(zip(options[::2], options[1::2], strict=False))
+    return lisp_text(x, escape=truthy(opts.get(Keyword("ESCAPE"), True)))
+
+
+def _search(needle: Any, haystack: Any) -> Any:
+    """The first position of `needle` in `haystack` (strings or lists), or NIL."""
+    if isinstance(needle, str) and isinstance(haystack, str):
+        i = haystack.find(needle)
+        return None if i < 0 else i
+    small, big = _sequence(needle), _sequence(haystack)
+    for i in range(len(big) - len(small) + 1):
+        if all(eql(a, b) for a, b in zip(small, big[i : i + len(small)], strict=True)):
+            return i
+    return None
+
+
 def _parse_integer(text: Any) -> Any:
     try:
         return int(_string(text).strip())
@@ -832,6 +849,9 @@ _TABLE: dict[str, tuple[Callable[..., Any], int, int | None]] = {
     "PARSE-INTEGER": (_parse_integer, 1, 1),
     "PRINC-TO-STRING": (lambda x: lisp_text(x, escape=False), 1, 1),
     "PRIN1-TO-STRING": (lambda x: lisp_text(x), 1, 1),
+    "WRITE-TO-STRING": (_write_to_string, 1, ANY),
+    "SEARCH": (_search, 2, 2),
+    "SLEEP": (lambda seconds: None, 1, 1),
     "GENSYM": (_gensym, 0, 1),
     "INTERN": (_intern, 1, 2),
     "MAKE-KEYWORD": (lambda s: Keyword(_string(s).upper()), 1, 1),

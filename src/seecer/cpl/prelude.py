@@ -46,6 +46,10 @@ PRELUDE = """
 
 (defun mapc (function list &rest more) (%map function (cons list more)) list)
 (defun mapcan (function list &rest more) (apply #'append (%map function (cons list more))))
+(defun map (result-type function sequence &rest more)
+  (coerce (%map function (cons (coerce sequence 'list)
+                               (mapcar (lambda (s) (coerce s 'list)) more)))
+          (or result-type 'list)))
 (defun maplist (function list) (loop for tail on list collect (funcall function tail)))
 (defun remove-if (predicate list &key key)
   (loop for x in list unless (funcall predicate (%key key x)) collect x))
