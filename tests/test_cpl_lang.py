@@ -211,8 +211,15 @@ def test_clos_errors_are_located() -> None:
     e = err("(defclass k () ())\n(defun main () (make-instance 'nope))")
     assert "unknown function or unsupported form MAKE-INSTANCE" in e.message
     assert e.span.line == 2
-    e = err("(defmethod m :before ((x integer)) x)\n(defun main () 1)")
-    assert "method qualifier :BEFORE is not supported" in e.message
+    e = err("(defgeneric m (x))\n(defmethod m :before ((x integer)) x)\n(defun main () 1)")
+    assert "method qualifier :BEFORE is not supported" in e.message and e.span.line == 2
+    # methods of another file's generic, one with its method combination's qualifiers:
+    # the generic is unknown here (what runs depends on that file)
+    text = """(defmethod other:effort :heuristics 20 ((k (eql :a))) 50)
+              (defmethod other:effort ((k (eql :b))) 10)
+              (defun main () (other:effort :a))"""
+    e = err(text)
+    assert "unknown function or unsupported form EFFORT" in e.message and e.span.line == 3
     e = err("(defmethod m ((x integer)) x)\n(defun main () (m :k))")
     assert "no applicable method of M for (:K)" in e.message
     e = err("(defclass k () ((a :initarg :a)))\n(defun main () (make-instance 'k :b 1))")

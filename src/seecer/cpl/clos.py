@@ -10,7 +10,10 @@ ordinary `defun` forms over the `lispnatives` instance helpers.
   that asks `%METHODS` for the applicable methods, most specific first (class and
   `eql` specializers, standard order), and applies the first.  `call-next-method`
   and `next-method-p` use the hidden parameters.  Method qualifiers (`:before`,
-  `:after`, `:around`) are a located "not supported".
+  `:after`, `:around`, other method combinations) are a located "not supported" for
+  a generic defined in the files read; a generic of another file that gets a
+  qualified method here is left undefined (a function seecer does not know), since
+  which method runs depends on the methods and combination of that file.
 - `(setf (name args) v)` calls `%SETF-<name>` (accessors, defstruct slots, and
   `(defmethod (setf name) ...)`); see `places.py`.
 """
@@ -53,6 +56,8 @@ class Generic:
     required: int
     methods: list[Method] = field(default_factory=list)
     span: Span | None = None
+    declared: bool = False  # a defgeneric was read
+    qualified: Form | None = None  # the first method qualifier seen (not supported)
 
 
 def sym(name: str, span: Span) -> Symbol:
@@ -211,7 +216,7 @@ def defgeneric(ex: Expander, form: SList) -> list[Form]:
         if isinstance(item, Symbol) and item.name.startswith("&"):
             break
         required += 1
-    _generic(ex, name, required, form)
+    _generic(ex, name, required, form).declared = True
     out: list[Form] = []
     for option in args[2:]:
         if isinstance(option, SList) and option.items and _is_kw(option.items[0], "METHOD"):
@@ -240,11 +245,18 @@ def defmethod(ex: Expander, form: SList) -> list[Form]:
     args = nargs(form, 2, None)
     name = function_name(args[0])
     rest = list(args[1:])
-    while rest and not isinstance(rest[0], SList | Symbol):
-        qualifier = rest.pop(0)
-        raise error(f"method qualifier {show(qualifier)} is not supported", qualifier)
-    if rest and isinstance(rest[0], Symbol) and rest[0].name != "NIL":
-        raise error(f"method qualifier {show(rest[0])} is not supported", rest[0])
+    qualifiers = []
+    while rest and not isinstance(rest[0], SList) and not _nil(rest[0]):
+        qualifiers.append(rest.pop(0))
+    if not rest:
+        raise error("DEFMETHOD needs a lambda list", form)
+    if qualifiers:
+        # :before/:after/:around, or the qualifiers of a method combination of
+        # another package (CRAM's `:heuristics 20`): the generic is not modelled
+        required = sum(1 for _ in _required(_items(rest[0], "parameters")))
+        generic = _generic(ex, name, required, form)
+        generic.qualified = generic.qualified or qualifiers[0]
+        return []
     ll = _items(rest[0], "parameters")
     body = rest[1:]
     params: list[tuple[Form, Form | None]] = []
@@ -260,6 +272,15 @@ def defmethod(ex: Expander, form: SList) -> list[Form]:
         else:
             params.append((item, None))
     return [_method(ex, name, params, tail, *body, span=form.span)]
+
+
+def _required(ll: tuple[Form, ...]) -> list[Form]:
+    out = []
+    for item in ll:
+        if isinstance(item, Symbol) and item.name.startswith("&"):
+            break
+        out.append(item)
+    return out
 
 
 def _method(
@@ -311,6 +332,13 @@ def generic_functions(ex: Expander) -> list[Form]:
     """The dispatching defuns of every generic (after all methods are known)."""
     out: list[Form] = []
     for generic in ex.lang.generics.values():
+        if generic.qualified is not None:
+            if generic.declared:
+                what = show(generic.qualified)
+                raise error(f"method qualifier {what} is not supported", generic.qualified)
+            # methods added to a generic of a file not read, one of them qualified:
+            # which method runs depends on that file, so the generic stays unknown
+            continue
         sp = generic.span or Span("<generic>", 0, 0)
         required = [sym(f"%ARG{i}", sp) for i in range(generic.required)]
         more = sym("%MORE", sp)
