@@ -188,12 +188,19 @@ def _push(ex: Expander, form: SList, scope: Scope) -> c.Expr:
 
 @special("PUSHNEW")
 def _pushnew(ex: Expander, form: SList, scope: Scope) -> c.Expr:
-    item, target = nargs(form, 2, 2)
+    args = nargs(form, 2, None)
+    item, target, options = args[0], args[1], args[2:]
     sp = form.span
     tmp = ex.fresh("ITEM")
     p = place(ex, target, scope)
     ref = c.VarRef(tmp, sp)
-    value = c.Call("ADJOIN", (ref, p.get()), sp)
+    if options:  # :test / :key: the prelude's keyword adjoin
+        opts = ex.exprs(options, scope)
+        value: c.Expr = c.Call("%ADJOIN-KEYED", (ref, p.get(), *opts), sp)
+        if "%ADJOIN-KEYED" not in ex.functions:
+            raise error("PUSHNEW with keyword arguments needs the prelude's ADJOIN", form)
+    else:
+        value = c.Call("ADJOIN", (ref, p.get()), sp)
     return c.Let(((tmp, ex.expr(item, scope)), *p.bindings), p.set(value), sp)
 
 

@@ -175,6 +175,7 @@ KEYED = {
     "INTERSECTION": (2, "%INTERSECTION-KEYED"),
     "SET-DIFFERENCE": (2, "%SET-DIFFERENCE-KEYED"),
     "ADJOIN": (2, "%ADJOIN-KEYED"),
+    "PUSHNEW": (2, "%ADJOIN-KEYED"),
 }
 _BASE = {"DELETE": "REMOVE", "DELETE-DUPLICATES": "REMOVE-DUPLICATES"}
 
@@ -225,7 +226,7 @@ def definitions(forms: list[Form]) -> list[Form]:
     return [form for name, form in table.items() if name in wanted]
 
 
-@special(*KEYED)
+@special(*(name for name in KEYED if name != "PUSHNEW"))
 def _keyed(ex: Expander, form: SList, scope: Scope) -> c.Expr:
     """`(member x list)` is the builtin; with `:test` / `:key` the prelude function."""
     name = head_name(form)
