@@ -10,13 +10,25 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Any
 
-from seecer.cpl.forms import Keyword, Symbol
+from seecer.cpl.errors import CplError
+from seecer.cpl.forms import Keyword, SList, Symbol, show
 
 #: condition type -> parent type (CL and CPL); unknown types count as plan failures
 CONDITION_PARENTS: dict[str, str] = {
     "SERIOUS-CONDITION": "CONDITION",
     "ERROR": "SERIOUS-CONDITION",
     "TYPE-ERROR": "ERROR",
+    "SIMPLE-ERROR": "ERROR",
+    "SIMPLE-CONDITION": "CONDITION",
+    "WARNING": "CONDITION",
+    "SIMPLE-WARNING": "WARNING",
+    "ARITHMETIC-ERROR": "ERROR",
+    "DIVISION-BY-ZERO": "ARITHMETIC-ERROR",
+    "CONTROL-ERROR": "ERROR",
+    "PROGRAM-ERROR": "ERROR",
+    "CELL-ERROR": "ERROR",
+    "UNBOUND-VARIABLE": "CELL-ERROR",
+    "UNDEFINED-FUNCTION": "CELL-ERROR",
     "CASE-FAILURE": "TYPE-ERROR",
     "PLAN-FAILURE": "SERIOUS-CONDITION",
     "SIMPLE-PLAN-FAILURE": "PLAN-FAILURE",
@@ -24,8 +36,23 @@ CONDITION_PARENTS: dict[str, str] = {
 }
 
 
+def condition_type(form: Any) -> str:
+    """A handler clause's condition type: a symbol, T (any condition) or `(or ...)`
+    of those, kept as the names joined by `|` (which no symbol is read with)."""
+    if isinstance(form, Symbol) and form.name != "NIL":
+        return "CONDITION" if form.name == "T" else form.name
+    if isinstance(form, SList) and len(form.items) > 1:
+        head = form.items[0]
+        if isinstance(head, Symbol) and head.name == "OR":
+            return "|".join(condition_type(item) for item in form.items[1:])
+    raise CplError(f"expected a condition type, got {show(form)}", form.span)
+
+
 def condition_isa(ctype: str, ancestor: str) -> bool:
-    """Whether a condition of type `ctype` is handled by a clause for `ancestor`."""
+    """Whether a condition of type `ctype` is handled by a clause for `ancestor`
+    (`A|B`: either)."""
+    if "|" in ancestor:
+        return any(condition_isa(ctype, a) for a in ancestor.split("|"))
     seen = set()
     current: str | None = ctype
     while current is not None and current not in seen:
@@ -165,7 +192,9 @@ def lisp_text(value: Any, escape: bool = True) -> str:
         return str(value.numerator) if value.denominator == 1 else repr(float(value))
     if isinstance(value, str):
         return '"' + value.replace('"', '\\"') + '"' if escape else value
-    if isinstance(value, Keyword | Symbol):
+    if isinstance(value, Keyword):
+        return str(value) if escape else value.name  # `~a` prints no colon
+    if isinstance(value, Symbol):
         return str(value)
     if isinstance(value, tuple):
         return "(" + " ".join(lisp_text(v, escape) for v in value) + ")"
@@ -178,5 +207,7 @@ def lisp_text(value: Any, escape: bool = True) -> str:
     if isinstance(value, Vec3):
         return f"#<3D-VECTOR ({lisp_text(value.x)} {lisp_text(value.y)} {lisp_text(value.z)})>"
     if isinstance(value, Failure):
+        if not escape and value.message:
+            return value.message  # `~a` of a condition is its report
         return f"#<{value.type} {value.message}>"
     return str(value)
