@@ -317,7 +317,16 @@ class Interpreter:
         args: list[Any],
         span: Span | None,
     ) -> Any:
-        return self.eval(body, self.frame(name, params, env, args, span))
+        frame = self.frame(name, params, env, args, span)
+        if self.depth >= MAX_CALL_DEPTH:
+            raise StepLimit(
+                f"calls nested deeper than {MAX_CALL_DEPTH} (unbounded recursion?) in {name}", span
+            )
+        self.depth += 1
+        try:
+            return self.eval(body, frame)
+        finally:
+            self.depth -= 1
 
     def frame(
         self, name: str, params: c.Params, env: Env, args: list[Any], span: Span | None
@@ -325,17 +334,6 @@ class Interpreter:
         """The frame of a call: parameters bound to the arguments (defaults evaluated)."""
         if not params.accepts(len(args)):
             raise CplError(f"{name} expects {params.describe()} arguments, got {len(args)}", span)
-        if self.depth >= MAX_CALL_DEPTH:
-            raise StepLimit(
-                f"calls nested deeper than {MAX_CALL_DEPTH} (unbounded recursion?) in {name}", span
-            )
-        self.depth += 1
-        try:
-            return self._bind_and_eval(params, body, env, args)
-        finally:
-            self.depth -= 1
-
-    def _bind_and_eval(self, params: c.Params, body: c.Expr, env: Env, args: list[Any]) -> Any:
         frame = Env(env)
         for pname, value in zip(params.required, args, strict=False):
             frame.vars[pname] = value
