@@ -120,6 +120,7 @@ def _verify(args: argparse.Namespace) -> int:
         solver=args.solver,
         jobs=_jobs(args.jobs, args.backend),
         merge=not args.no_merge,
+        allow_failure=args.allow_failure,
     )
     binding_path = args.binding
     if binding_path is None:
@@ -273,10 +274,27 @@ def build_parser() -> argparse.ArgumentParser:
     ver.add_argument("--only", action="append", default=[], metavar="NAME")
     ver.add_argument("--all", action="store_true", help="collect every counterexample")
     ver.add_argument("--json", action="store_true", help="print one JSON object")
-    ver.add_argument("--max-steps", type=int, default=100_000, help="evaluation steps per path")
-    ver.add_argument("--max-paths", type=int, default=10_000, help="paths in total")
-    ver.add_argument("--max-depth", type=int, default=200, help="timepoints per path")
-    ver.add_argument("--timeout", type=float, default=None, metavar="SECONDS")
+    ver.add_argument(
+        "--max-steps", type=int, default=100_000, help="evaluation steps per path (default: 100000)"
+    )
+    ver.add_argument(
+        "--max-paths", type=int, default=10_000, help="paths in total (default: 10000)"
+    )
+    ver.add_argument(
+        "--max-depth", type=int, default=1000, help="timepoints per path (default: 1000)"
+    )
+    ver.add_argument(
+        "--timeout",
+        type=float,
+        default=None,
+        metavar="SECONDS",
+        help="bound the whole run: verdict Unknown when it is reached (default: none)",
+    )
+    ver.add_argument(
+        "--allow-failure",
+        action="store_true",
+        help="do not check the built-in properties NoRuntimeError and NoUncaughtFailure",
+    )
     ver.add_argument("--backend", choices=["pysat", "z3"], default="pysat")
     ver.add_argument("--solver", default="cadical153", help="PySAT solver name")
     ver.add_argument(

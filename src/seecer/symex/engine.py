@@ -17,8 +17,8 @@ from collections.abc import Sequence
 from typing import Any, Protocol
 
 from seecer.cpl import core as c
-from seecer.cpl.errors import StepLimit
-from seecer.cpl.interp import Env, Interpreter, Performed
+from seecer.cpl.errors import CplError, StepLimit
+from seecer.cpl.interp import CplFailure, Env, Interpreter, Performed
 from seecer.cpl.values import DesignatorValue, Pose, Vec3
 from seecer.dec.syntax import Span
 from seecer.symex import merge
@@ -53,6 +53,16 @@ class SymWorld(Protocol):
         ...
 
     def call_function(self, name: str, args: list[Any], span: Span | None) -> Any: ...
+
+
+class SymbolicError(CplError):
+    """A run-time error the plan raises on some values of a symbolic argument
+    (`values`: the arguments that raise it), on the path whose condition makes
+    those values the actual ones."""
+
+    def __init__(self, message: str, span: Span | None, values: tuple = ()) -> None:
+        super().__init__(message, span)
+        self.values = values
 
 
 NOT_HANDLED = object()
@@ -131,6 +141,10 @@ class SymbolicInterpreter(Interpreter):
         self.cache: dict = cache if cache is not None else {}
         self.speculating = 0  # inside a branch evaluated for merging: no decisions
         self.merge_branches = True
+        # While speculating: the failures met in the branch being evaluated, each
+        # with its condition; settled where the merged branch ends (`_merged_if`).
+        self._spec_failures: list[tuple[Failed, Expr]] = []
+        self._fail_spans: dict[int, tuple[Any, Span | None]] = {}  # where failures were raised
 
     # ------------------------------------------------------------ concretization
 
@@ -165,6 +179,58 @@ class SymbolicInterpreter(Interpreter):
             )
         return value
 
+    def settle(self, value: Any, span: Span | None) -> Any:
+        """A native's symbolic result with its failures settled, as the concrete
+        interpreter raises at the call: the options that fail end the path with
+        their error (when the path allows them), the others go on.
+
+        While speculating (a branch evaluated for merging) no decision is made:
+        the failures are noted with their conditions and settled where the
+        merged branch ends; nothing observable happens in between (the branch
+        only computes a value)."""
+        if isinstance(value, Failed):
+            if self.speculating:
+                raise merge.Unmergeable()
+            self._raise(value, span)
+        if not isinstance(value, SymChoice):
+            return value
+        failed = [(v, cond) for v, cond in value.options if isinstance(v, Failed)]
+        if not failed:
+            return value
+        rest = [(v, cond) for v, cond in value.options if not isinstance(v, Failed)]
+        if not rest:
+            if self.speculating:
+                raise merge.Unmergeable()
+            self._raise(self._which_failure(failed, value.origin, span), span)
+        if self.speculating:
+            self._spec_failures.extend(failed)
+        else:
+            self._settle_failures(failed, value.origin, span)
+        return _value_of(rest, value.origin)
+
+    def _settle_failures(
+        self, failed: list[tuple[Failed, Expr]], origin: str, span: Span | None
+    ) -> None:
+        """Decide whether the path takes one of the failures (it then ends with its
+        error); otherwise the path goes on with the failures' conditions false."""
+        fails = SymBool(disj(cond for _, cond in failed), f"{origin} fails")
+        if self.oracle.truth(fails, span):
+            self._raise(self._which_failure(failed, origin, span), span)
+
+    def _which_failure(
+        self, failed: list[tuple[Failed, Expr]], origin: str, span: Span | None
+    ) -> Failed:
+        if len(failed) == 1:
+            return failed[0][0]
+        return self.oracle.choose(SymChoice("error", tuple(failed), f"{origin} fails"), span)
+
+    @staticmethod
+    def _raise(failed: Failed, span: Span | None) -> None:
+        error = failed.error
+        if isinstance(error, CplError):
+            raise SymbolicError(error.message, error.span or span, failed.values) from None
+        raise error
+
     def _truthy(self, value: Any, span: Span | None) -> bool:
         if self.speculating and is_symbolic(value):
             raise merge.Unmergeable()
@@ -190,6 +256,18 @@ class SymbolicInterpreter(Interpreter):
 
     # ------------------------------------------------------------ overridden forms
 
+    def _fail(self, e: c.Fail, env: Env) -> Any:
+        try:
+            return super()._fail(e, env)
+        except CplFailure as f:
+            self._fail_spans[id(f.failure)] = (f.failure, e.span)
+            raise
+
+    def failure_span(self, failure: Any) -> Span | None:
+        """Where the plan raised this failure (`cpl:fail`), when it did."""
+        entry = self._fail_spans.get(id(failure))
+        return entry[1] if entry is not None and entry[0] is failure else None
+
     def _if(self, e: c.If, env: Env) -> Any:
         test = self.eval(e.test, env)
         if is_symbolic(test) and self.merge_branches:
@@ -205,17 +283,30 @@ class SymbolicInterpreter(Interpreter):
         memo = self.cache.setdefault("pure", {})
         if not (merge.pure(e.then, self.program, memo) and merge.pure(e.else_, self.program, memo)):
             return _MISS
+        outer = self._spec_failures
         self.speculating += 1
         try:
+            self._spec_failures = []
             then_value = self.eval(e.then, env)
+            then_failed = self._spec_failures
+            self._spec_failures = []
             else_value = self.eval(e.else_, env)
-            return _value_of(merge.merged(test, then_value, else_value), "(if ...)")
+            else_failed = self._spec_failures
+            value = _value_of(merge.merged(test, then_value, else_value), "(if ...)")
         except StepLimit:
             raise
         except Exception:  # noqa: BLE001 - a side needs a decision or fails: split instead
             return _MISS
         finally:
             self.speculating -= 1
+            self._spec_failures = outer
+        failed = merge.guarded(test, then_failed, else_failed)
+        if failed:
+            if self.speculating:
+                self._spec_failures.extend(failed)
+            else:
+                self._settle_failures(failed, "(if ...)", e.span)
+        return value
 
     def _loop(self, e: c.Loop, env: Env) -> Any:
         while self._truthy(self.eval(e.test, env), e.test.span):
@@ -244,7 +335,7 @@ class SymbolicInterpreter(Interpreter):
                     if key is not None:
                         self.cache[key] = handled
                 if handled is not NOT_HANDLED:
-                    return handled
+                    return self.settle(handled, span)
             if name not in _STRUCTURAL and any(is_symbolic(a) for a in args):
                 args = [self.concrete(a, span) for a in args]
             elif name not in _STRUCTURAL:
@@ -256,7 +347,7 @@ class SymbolicInterpreter(Interpreter):
                 except Exception:  # noqa: BLE001 - e.g. CONS onto a symbolic list
                     lifted = self._lift(fn, name, args, span)
                     if lifted is not NOT_HANDLED:
-                        return lifted
+                        return self.settle(lifted, span)
                     args = [self.concrete(a, span) for a in args]
             return self._call_native(fn, name, args, span)
         return super().apply(fn, args, span)
@@ -315,7 +406,7 @@ class SymbolicInterpreter(Interpreter):
                 except TypeError:
                     return NOT_HANDLED  # an unhashable result: split instead
                 except Exception as exc:  # noqa: BLE001 - kept as a possible outcome
-                    result = Failed(exc)
+                    result = Failed(exc, tuple(values))
             if isinstance(result, SymChoice):
                 for v, cond in result.options:
                     groups.setdefault(v, []).append(conj((expr, cond)))

@@ -19,7 +19,7 @@ from __future__ import annotations
 from typing import Any
 
 from seecer.cpl import core as c
-from seecer.symex.values import TRUE, Expr, Failed, SymBool, SymChoice, conj, disj, negation
+from seecer.symex.values import FALSE, TRUE, Expr, Failed, SymBool, SymChoice, conj, disj, negation
 
 # Forms whose evaluation only computes a value from their parts.
 _VALUE_FORMS = (c.Const, c.VarRef, c.FunctionRef, c.Lambda)
@@ -83,6 +83,17 @@ def merged(test: Any, then_value: Any, else_value: Any) -> list[tuple[Any, Expr]
     out = [(v, conj((true_cond, cond))) for v, cond in options_of(then_value)]
     out += [(v, conj((false_cond, cond))) for v, cond in options_of(else_value)]
     return out + failures
+
+
+def guarded(
+    test: Any, then_failed: list[tuple[Any, Expr]], else_failed: list[tuple[Any, Expr]]
+) -> list[tuple[Any, Expr]]:
+    """Failures met while evaluating the sides of `(if test ...)`, each under the
+    condition that its side is the one taken."""
+    true_cond, false_cond, _ = _test_conditions(test)
+    out = [(v, conj((true_cond, cond))) for v, cond in then_failed]
+    out += [(v, conj((false_cond, cond))) for v, cond in else_failed]
+    return [(v, cond) for v, cond in out if cond is not FALSE]
 
 
 def _test_conditions(value: Any) -> tuple[Expr, Expr, list[tuple[Any, Expr]]]:

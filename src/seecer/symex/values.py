@@ -176,13 +176,16 @@ class SymChoice:
 class Failed:
     """The outcome of a native on some values of a symbolic argument: an error.
 
-    It stays inside the symbolic result; if a path can really take it (the oracle
-    finds its condition feasible where the value is used), the error is raised."""
+    `values` are the arguments that raise it (for reports). The symbolic
+    interpreter settles failures where the native is called, as the concrete
+    interpreter raises there: a path that can take it ends with the error, the
+    others go on with the remaining options (`SymbolicInterpreter.settle`)."""
 
-    __slots__ = ("error",)
+    __slots__ = ("error", "values")
 
-    def __init__(self, error: Exception) -> None:
+    def __init__(self, error: Exception, values: tuple = ()) -> None:
         self.error = error
+        self.values = values
 
     def __hash__(self) -> int:
         return hash(("Failed", str(self.error)))
@@ -192,6 +195,9 @@ class Failed:
 
     def __repr__(self) -> str:
         return f"Failed({self.error})"
+
+    def __str__(self) -> str:
+        return f"error: {getattr(self.error, 'message', self.error)}"
 
 
 def is_symbolic(value: Any) -> bool:

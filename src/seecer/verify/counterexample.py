@@ -48,6 +48,7 @@ class Violation:
     time: int | None
     sentence: Sentence | None = field(default=None, repr=False, compare=False)
     time_vars: tuple[str, ...] = field(default=(), compare=False)
+    detail: str = field(default="", compare=False)  # a built-in property: what happened
 
     def instance_text(self) -> str:
         """The non-time variables (the timepoint is reported on its own)."""
@@ -61,12 +62,15 @@ class Violation:
         return f"{self.property} ({self.kind}) fails{where}" + (f" with {inst}" if inst else "")
 
     def to_json(self) -> dict:
-        return {
+        data = {
             "property": self.property,
             "kind": self.kind,
             "instance": {k: _json_value(v) for k, v in self.instance.items()},
             "time": self.time,
         }
+        if self.detail:
+            data["detail"] = self.detail
+        return data
 
 
 def _json_value(v: ir.Value) -> str | int:

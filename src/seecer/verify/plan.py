@@ -26,7 +26,7 @@ from seecer.dec.domain import Domain, Sentence
 from seecer.dec.model import DecModel
 from seecer.dec.session import Session
 from seecer.errors import SeecerError
-from seecer.symex.engine import NOT_HANDLED, SymbolicInterpreter
+from seecer.symex.engine import NOT_HANDLED, SymbolicError, SymbolicInterpreter
 from seecer.symex.knowledge import Knowledge
 from seecer.symex.search import (
     Decider,
@@ -53,13 +53,26 @@ class PlanOptions:
     all: bool = False
     max_steps: int = 100_000
     max_paths: int = 10_000
-    max_depth: int = 200
+    max_depth: int = 1000
     timeout: float | None = None
     backend: str = "pysat"
     solver: str = "cadical153"
     jobs: int = 1  # worker processes for the path search (1: search in this process)
     split_at: int | None = None  # branchings searched before splitting (None: by jobs)
     merge: bool = True  # merge pure branches and symbolic performs instead of splitting
+    allow_failure: bool = False  # turn the built-in properties (BUILTINS) off
+
+
+# Built-in properties of every plan, on by default (`--only` may name them,
+# `--allow-failure` turns them off): a run-time error (a type error, a wrong
+# arity, ...) is never reached, and no plan failure escapes the entry function.
+NO_RUNTIME_ERROR = "NoRuntimeError"
+NO_UNCAUGHT_FAILURE = "NoUncaughtFailure"
+BUILTINS = (NO_RUNTIME_ERROR, NO_UNCAUGHT_FAILURE)
+
+
+class Unsupported(CplError):
+    """A plan the verifier cannot execute symbolically (a located limitation, exit 2)."""
 
 
 @dataclass
@@ -109,6 +122,7 @@ class PlanResult:
     solve_seconds: float
     total_seconds: float
     inconsistency: Any = None
+    builtins: list[str] = field(default_factory=list)  # the built-in properties checked
 
     @property
     def paths(self) -> int:
@@ -175,7 +189,7 @@ class PlanVerifier:
         self.dom = dom
         self.options = options
         self.mapper = Mapper(dom, binding)
-        self.properties = select_properties(dom, options.only)
+        self.properties, self.builtins = _selected(dom, options)
         self.safety = [p for p in self.properties if p.kind == "safety"]
         self.goals = [p for p in self.properties if p.kind == "goal"]
         if "time" in dom.ranges:
@@ -290,6 +304,7 @@ class PlanVerifier:
             st.solve_seconds + solve,
             total,
             self.inconsistency,
+            list(self.builtins),
         )
 
     def _explore_split(self, limits: Limits, stop) -> Exploration:
@@ -346,13 +361,10 @@ class PlanVerifier:
         reasons = self.reasons
         if not ex.complete:
             reasons.append(ex.stop_reason)
-        for end, why in (
-            (PathEnd.CUT, "paths cut by a limit"),
-            (PathEnd.UNKNOWN, "solver calls without an answer"),
-        ):
-            n = ex.count(end)
-            if n:
-                reasons.append(f"{n} {why}")
+        reasons.extend(_cut_reasons(ex))
+        n = ex.count(PathEnd.UNKNOWN)
+        if n:
+            reasons.append(f"{n} solver calls without an answer")
         if reasons:
             return Verdict.UNKNOWN
         if ex.paths == 0:
@@ -384,16 +396,49 @@ class PlanVerifier:
         )
         interp.merge_branches = self.options.merge
         try:
-            trace = interp.run(self.options.entry, self._inputs())
-            self._commit()
+            try:
+                trace = interp.run(self.options.entry, self._inputs())
+            except (StepLimit, Unsupported):
+                raise
+            except CplError as exc:  # a run-time error: the run ends here
+                self._commit()
+                if NO_RUNTIME_ERROR in self.builtins:
+                    self._builtin_violation(NO_RUNTIME_ERROR, _error_text(exc), decider.taken)
+                trace = interp.trace
+            else:
+                self._commit()
+                if trace.failure is not None and NO_UNCAUGHT_FAILURE in self.builtins:
+                    text = _failure_text(trace.failure, interp.failure_span(trace.failure))
+                    self._builtin_violation(NO_UNCAUGHT_FAILURE, text, decider.taken)
             self._check(self.goals, "goal", decider.taken)
             self._ensure_consistent()
         except _Stop as stop:
             return stop.end, stop.detail
-        except StepLimit as exc:
-            self.reasons.append(f"a path exceeded --max-steps ({exc.message})")
-            return PathEnd.CUT, None
+        except StepLimit:
+            return PathEnd.CUT, ("evaluation steps", self.options.max_steps, "--max-steps")
         return PathEnd.DONE, trace
+
+    def _builtin_violation(self, name: str, detail: str, taken) -> None:
+        """The path reached a run-time error or an uncaught failure: a counterexample
+        of the built-in property, with a model of the path (initial state, actions)."""
+        self.replay.sync()
+        s = self.session
+        result = s.solve()
+        if result is None:
+            raise _Stop(PathEnd.UNKNOWN)
+        if result is False:
+            self._inconsistent(max(self.actions, default=0))
+        true = s.backend.true_vars()
+        model = s.model()
+        violation = Violation(name, "built-in", {}, s.horizon, None, detail=detail)
+        cx = PlanCounterexample(
+            Counterexample(model, [violation]),
+            self._inputs_text(model, taken),
+            self._path(taken),
+            self._actions_text(true),
+        )
+        self.counterexamples.append(cx)
+        raise _Stop(PathEnd.VIOLATED, cx)
 
     # ------------------------------------------------------------ timepoints
 
@@ -448,10 +493,10 @@ class PlanVerifier:
             self.pending[2].append(defined)
             return
         if self.pending is not None and step <= self.pending[0]:
-            raise CplError("a perform inside PAR after a decision on a sibling", span)
+            raise Unsupported("a perform inside PAR after a decision on a sibling", span)
         self._commit()
         if step >= self.options.max_depth:
-            raise _Stop(PathEnd.CUT, None) from None
+            raise _Stop(PathEnd.CUT, ("depth", self.options.max_depth, "--max-depth")) from None
         self.pending = (step, list(entries), [defined])
 
     def _return_value(self, step: int) -> Any:
@@ -820,6 +865,57 @@ class PlanVerifier:
 
 
 _LINES: dict[str, list[str]] = {}
+
+
+def _selected(dom: Domain, options: PlanOptions) -> tuple[list[Sentence], list[str]]:
+    """The environment's properties and the built-in ones to check: `--only` names
+    either kind (only built-ins named: no environment property); `--allow-failure`
+    turns the built-ins off."""
+    only = options.only
+    if not only:
+        return select_properties(dom, None), [] if options.allow_failure else list(BUILTINS)
+    named = [n for n in only if n in BUILTINS]
+    others = [n for n in only if n not in BUILTINS]
+    props = select_properties(dom, others) if others or not named else []
+    builtins = [] if options.allow_failure else [n for n in BUILTINS if n in named]
+    return props, builtins
+
+
+def _cut_reasons(ex: Exploration) -> list[str]:
+    """One reason per limit that cut paths, naming the limit and its flag:
+    "1 path cut at depth 1000 (--max-depth)"."""
+    cuts: dict[Any, int] = {}
+    for r in ex.records:
+        if r.end is PathEnd.CUT:
+            cuts[r.detail] = cuts.get(r.detail, 0) + 1
+    out = []
+    for detail, n in cuts.items():
+        paths = f"{n} path{'s' if n != 1 else ''} cut"
+        if isinstance(detail, tuple) and len(detail) == 3:
+            what, limit, flag = detail
+            where = f"at depth {limit}" if what == "depth" else f"after {limit} {what}"
+            out.append(f"{paths} {where} ({flag})")
+        else:
+            out.append(f"{paths} by a limit")
+    return out
+
+
+def _error_text(exc: CplError) -> str:
+    """A run-time error as reported: where, what, and on which values."""
+    text = str(exc)
+    values = getattr(exc, "values", ()) if isinstance(exc, SymbolicError) else ()
+    if values:
+        from seecer.cpl.values import lisp_text
+
+        text += " (arguments: " + ", ".join(lisp_text(v) for v in values) + ")"
+    return "run-time error: " + text
+
+
+def _failure_text(failure, span) -> str:
+    """An uncaught plan failure as reported (where it was raised, when known)."""
+    where = f"{span}: " if span is not None else ""
+    message = f" {failure.message}" if failure.message else ""
+    return f"uncaught failure: {where}{failure.type}{message}"
 
 
 def _source_line(span) -> str:

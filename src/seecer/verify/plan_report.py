@@ -13,6 +13,8 @@ def _counterexample_lines(k: int, cx: PlanCounterexample) -> list[str]:
         out.append(f"  {v.describe()}")
         if v.sentence is not None:
             out.append(f"    {v.sentence.span}: {property_text(v.sentence)}")
+        if v.detail:
+            out.append(f"    {v.detail}")
     if cx.inputs:
         out.append("  inputs: " + ", ".join(f"{k}={v}" for k, v in cx.inputs.items()))
     out.append("  initial state: " + (", ".join(c.initial_state()) or "(no fluent holds)"))
@@ -43,7 +45,9 @@ def text_report(result: PlanResult) -> str:
         f"time: {result.total_seconds:.2f} s (grounding {result.ground_seconds:.2f} s, "
         f"solving {result.solve_seconds:.2f} s)"
     )
-    lines.append("properties: " + ", ".join(f"{p.name} ({p.kind})" for p in result.properties))
+    names = [f"{p.name} ({p.kind})" for p in result.properties]
+    names += [f"{name} (built-in)" for name in result.builtins]
+    lines.append("properties: " + ", ".join(names))
     for reason in result.reasons:
         lines.append(f"unknown because: {reason}")
     for k, cx in enumerate(result.counterexamples, start=1):
@@ -72,7 +76,8 @@ def json_report(result: PlanResult) -> dict:
         "time_s": round(result.total_seconds, 6),
         "grounding_s": round(result.ground_seconds, 6),
         "solving_s": round(result.solve_seconds, 6),
-        "properties": [{"name": p.name, "kind": p.kind} for p in result.properties],
+        "properties": [{"name": p.name, "kind": p.kind} for p in result.properties]
+        + [{"name": name, "kind": "built-in"} for name in result.builtins],
         "reasons": result.reasons,
         "counterexample": result.counterexample.to_json() if result.counterexample else None,
         "counterexamples": [cx.to_json() for cx in result.counterexamples],
