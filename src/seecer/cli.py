@@ -8,17 +8,23 @@ internal error (reported without a traceback unless SEECER_DEBUG is set).
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
+import signal
 import sys
+import threading
+import time
 import warnings
 from collections.abc import Sequence
 
+from seecer import stopping
 from seecer.errors import SeecerError
 
 EXIT_OK = 0
 EXIT_BAD_INPUT = 2
 EXIT_INTERNAL = 70
+EXIT_INTERRUPTED = 130
 
 
 def _dec(args: argparse.Namespace) -> int:
@@ -93,6 +99,7 @@ def _verify(args: argparse.Namespace) -> int:
     from seecer.verify.plan import PlanOptions, PlanVerifier, load_plan
     from seecer.verify.plan_report import json_report, text_report
 
+    started = time.perf_counter()
     inputs: dict[str, str] = {}
     for item in args.input:
         name, sep, spec = item.partition("=")
@@ -108,6 +115,7 @@ def _verify(args: argparse.Namespace) -> int:
             file=sys.stderr,
         )
     options = PlanOptions(
+        started=started,
         entry=args.entry,
         inputs=inputs,
         only=args.only or None,
@@ -315,7 +323,6 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run a command in a thread with a large stack: long formulas nest deeply."""
-    import threading
 
     result: list[int] = [EXIT_INTERNAL]
     old_limit = sys.getrecursionlimit()
@@ -328,12 +335,81 @@ def main(argv: Sequence[str] | None = None) -> int:
         threading.stack_size(512 * 1024 * 1024)
         sys.setrecursionlimit(max(old_limit, 200_000))
         worker = threading.Thread(target=target, name="seecer")
-        worker.start()
-        worker.join()
+        with _sigint_stops(worker):
+            worker.start()
+            while worker.is_alive():
+                worker.join(0.1)
     finally:
         threading.stack_size(old_size)
         sys.setrecursionlimit(old_limit)
+    if stopping.requested() == stopping.INTERRUPTED:
+        stopping.reset()
+        return EXIT_INTERRUPTED
     return result[0]
+
+
+GRACE = 3.0  # seconds after Ctrl-C for the run to reach a safe point
+
+
+@contextlib.contextmanager
+def _sigint_stops(worker: threading.Thread):
+    """Ctrl-C while `worker` runs: the first SIGINT asks it to stop at a safe point
+    (it prints what it has; exit 130), and if it is not done within GRACE seconds
+    (grounding, a solver call that cannot be interrupted) the process exits; a
+    second SIGINT exits at once. Exiting with `os._exit` skips the interpreter's
+    teardown, which would free native solvers another thread is still using."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def hard_exit() -> None:
+        if worker.is_alive():
+            sys.stdout.flush()
+            print("seecer: interrupted", file=sys.stderr, flush=True)
+            os._exit(EXIT_INTERRUPTED)
+
+    def handler(signum, frame) -> None:
+        if stopping.requested() == stopping.INTERRUPTED:
+            hard_exit()
+        stopping.request(stopping.INTERRUPTED)
+        timer = threading.Timer(GRACE, hard_exit)
+        timer.daemon = True
+        timer.start()
+
+    previous = signal.signal(signal.SIGINT, handler)
+    _reset_after_first(signal.SIGINT)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def _reset_after_first(signum: int) -> None:
+    """Make the kernel reset the signal to its default action once it has been
+    delivered (SA_RESETHAND), so that a second Ctrl-C ends the process even while
+    a native solver call holds the interpreter lock (PySAT's CaDiCaL does), when
+    no Python handler can run. Linux/glibc layout; elsewhere nothing is changed."""
+    if not sys.platform.startswith("linux"):
+        return
+    try:
+        import ctypes
+
+        class SigAction(ctypes.Structure):
+            _fields_ = [
+                ("handler", ctypes.c_void_p),
+                ("mask", ctypes.c_ulong * 16),
+                ("flags", ctypes.c_int),
+                ("restorer", ctypes.c_void_p),
+            ]
+
+        libc = ctypes.CDLL(None, use_errno=True)
+        action = SigAction()
+        if libc.sigaction(signum, None, ctypes.byref(action)) != 0:
+            return
+        action.flags |= 0x80000000  # SA_RESETHAND
+        libc.sigaction(signum, ctypes.byref(action), None)
+    except (OSError, AttributeError, ValueError):
+        return
 
 
 def _main(argv: Sequence[str] | None = None) -> int:

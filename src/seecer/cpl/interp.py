@@ -131,6 +131,9 @@ class Interpreter:
         self.globals: dict[str, Any] = {}
         self.trace = Trace()
         self.clock = 0
+        # Called every POLL_STEPS evaluation steps (a deadline, Ctrl-C: may raise).
+        self.poll: Callable[[], None] | None = None
+        self._check_at = min(max_steps, POLL_STEPS)
         self.dispatch: dict[type, Callable[[Any, Env], Any]] = {
             c.Const: lambda e, env: e.value,
             c.VarRef: self._var,
@@ -172,9 +175,18 @@ class Interpreter:
     # ------------------------------------------------------------ core
     def eval(self, e: c.Expr, env: Env) -> Any:
         self.trace.steps += 1
-        if self.trace.steps > self.max_steps:
-            raise StepLimit(f"more than {self.max_steps} evaluation steps", e.span)
+        if self.trace.steps > self._check_at:
+            self._checkpoint(e)
         return self.dispatch[type(e)](e, env)
+
+    def _checkpoint(self, e: c.Expr) -> None:
+        """The step limit, and every POLL_STEPS steps the `poll` hook."""
+        steps = self.trace.steps
+        if steps > self.max_steps:
+            raise StepLimit(f"more than {self.max_steps} evaluation steps", e.span)
+        if self.poll is not None:
+            self.poll()
+        self._check_at = min(self.max_steps, steps + POLL_STEPS)
 
     def _seq(self, exprs: Sequence[c.Expr], env: Env) -> Any:
         value = None
@@ -369,6 +381,7 @@ class Interpreter:
 
 
 _RETRY_KEY = "retry handler"
+POLL_STEPS = 256  # evaluation steps between two calls of `Interpreter.poll`
 
 
 def _block_key(name: str | None) -> str:

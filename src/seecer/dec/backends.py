@@ -11,11 +11,14 @@ keep learned clauses between calls, and report a core over the assumptions.
 from __future__ import annotations
 
 import atexit
+import threading
 import weakref
 from collections.abc import Iterable, Sequence
 from typing import Protocol
 
 from pysat.solvers import Solver
+
+from seecer import stopping
 
 _LIVE: weakref.WeakSet = weakref.WeakSet()
 
@@ -60,7 +63,13 @@ class PySatBackend:
         self.solver_name = solver
         self._s = Solver(name=solver, bootstrap_with=list(clauses))
         self.calls = 0
+        # The limits of the run (`seecer.stopping`): checked around every call; a
+        # solver that can be interrupted is stopped in flight by the deadline or
+        # a requested stop (PySAT's CaDiCaL cannot: its calls run to the end).
+        self.budget: stopping.Budget | None = None
+        self.interruptible = interruptible(self._s)
         _LIVE.add(self)
+        stopping.watch(self)
 
     def add_clause(self, clause: Sequence[int]) -> None:
         self._s.add_clause(list(clause))
@@ -69,8 +78,37 @@ class PySatBackend:
         self._s.append_formula([list(c) for c in clauses])
 
     def solve(self, assumptions: Sequence[int] = ()) -> bool | None:
+        """True, False, or None (not decided); raises `stopping.Interrupted` when the
+        run's budget is spent before or during the call."""
         self.calls += 1
-        return self._s.solve(assumptions=list(assumptions))
+        budget = self.budget
+        if budget is not None:
+            budget.check()
+        if not self.interruptible:
+            return self._s.solve(assumptions=list(assumptions))
+        remaining = budget.remaining() if budget is not None else None
+        timer = None
+        if remaining is not None:
+            timer = threading.Timer(max(0.0, remaining), self.interrupt)
+            timer.daemon = True
+            timer.start()
+        try:
+            result = self._s.solve_limited(assumptions=list(assumptions), expect_interrupt=True)
+        finally:
+            if timer is not None:
+                timer.cancel()
+        self._s.clear_interrupt()
+        if result is None:
+            why = budget.reason() if budget is not None else stopping.requested()
+            if why is not None:
+                raise stopping.Interrupted(why)
+        return result
+
+    def interrupt(self) -> None:
+        """Make a running call return (None) soon; a no-op for solvers that cannot."""
+        solver = self._s
+        if self.interruptible and solver is not None:
+            solver.interrupt()
 
     def true_vars(self) -> set[int]:
         model = self._s.get_model() or []
@@ -84,9 +122,19 @@ class PySatBackend:
         return list(self._s.get_core() or [])
 
     def close(self) -> None:
-        if self._s is not None:
-            self._s.delete()
-            self._s = None  # type: ignore[assignment]
+        solver, self._s = self._s, None  # type: ignore[assignment]
+        if solver is not None:
+            solver.delete()  # no longer reachable from interrupt()
+
+
+def interruptible(solver: Solver) -> bool:
+    """Can a call of this PySAT solver be interrupted (CaDiCaL's cannot)?"""
+    try:
+        solver.interrupt()
+    except NotImplementedError:
+        return False
+    solver.clear_interrupt()
+    return True
 
 
 class Z3Backend:
@@ -102,8 +150,10 @@ class Z3Backend:
         self._vars: dict[int, object] = {}
         self._model = None
         self.calls = 0
+        self.budget: stopping.Budget | None = None
         for c in clauses:
             self.add_clause(c)
+        stopping.watch(self)
 
     def z3_bool(self, var: int):
         """The z3 Bool standing for DIMACS variable `var`."""
@@ -135,7 +185,16 @@ class Z3Backend:
 
     def solve(self, assumptions: Sequence[int] = ()) -> bool | None:
         self.calls += 1
+        budget = self.budget
+        remaining = None
+        if budget is not None:
+            budget.check()
+            remaining = budget.remaining()
+        if remaining is not None:
+            self._s.set("timeout", max(1, int(remaining * 1000)))
         result = self._s.check(*[self._lit(a) for a in assumptions])
+        if result == self._z3.unknown and budget is not None:
+            budget.check()
         if result == self._z3.sat:
             self._model = self._s.model()
             return True
@@ -170,6 +229,11 @@ class Z3Backend:
             else:
                 out.append(names[str(t)])
         return out
+
+    def interrupt(self) -> None:
+        """Make a running check return unknown soon."""
+        if self._s is not None:
+            self._s.ctx.interrupt()
 
     def close(self) -> None:
         self._s = None  # type: ignore[assignment]

@@ -241,10 +241,16 @@ class Session:
         return (s, origin, "layered", window)
 
     def _layer_lit(self, layer: int) -> int:
+        """The literal activating a layer's clauses. Each implies the one of the
+        layer before (a permanent clause), so assuming the top layer's literal
+        activates every layer below: a solve passes O(1) assumptions, not one per
+        timepoint (deep paths made that a quadratic cost)."""
         lit = self._layer_lits.get(layer)
         if lit is None:
             lit = self.pool.new_aux()
             self._layer_lits[layer] = lit
+            if layer > self.tmin:
+                self.backend.add_clause([-lit, self._layer_lit(layer - 1)])
         return lit
 
     def _horizon_lit(self, h: int) -> int:
@@ -416,8 +422,12 @@ class Session:
     # ------------------------------------------------------------ scopes and facts
 
     def push(self) -> int:
-        """Open a scope: what is added until `pop` holds only inside it."""
+        """Open a scope: what is added until `pop` holds only inside it. Its literal
+        implies the enclosing scope's (as layers do), so only the innermost one is
+        assumed."""
         lit = self.pool.new_aux()
+        if self._scopes and not self.rebuild:
+            self.backend.add_clause([-lit, self._scopes[-1]])
         self._scopes.append(lit)
         self._log.append([])
         self._replayable.append(True)
@@ -481,12 +491,13 @@ class Session:
         self.add(mk_or(lits), _replayable=True)
         self._record(lambda: self.add_atoms_clause(atoms))
 
-    def ground(self, f: ir.Formula, polarity: bool = True) -> GF:
-        """Ground a closed typed formula at the current horizon (not asserted)."""
+    def ground(self, f: ir.Formula, polarity: bool = True, env: dict | None = None) -> GF:
+        """Ground a typed formula at the current horizon (not asserted): closed, or
+        with its free variables bound by `env`."""
         self.g.set_horizon(self.horizon)
         start = _time.perf_counter()
         try:
-            g = self.g.compile(f, polarity)({})
+            g = self.g.compile(f, polarity)(env or {})
         except Out:
             g = polarity  # a dropped instance is neutral
         self._flush()
@@ -529,9 +540,10 @@ class Session:
     def assumptions(self) -> list[int]:
         if self.rebuild:
             return list(self._scopes)
-        lits = [self._layer_lits[layer] for layer in range(self.tmin, self.horizon + 1)]
-        lits.append(self._horizon_lit(self.horizon))
-        lits.extend(self._scopes)
+        # The top layer's and the innermost scope's literals imply the others.
+        lits = [self._layer_lits[self.horizon], self._horizon_lit(self.horizon)]
+        if self._scopes:
+            lits.append(self._scopes[-1])
         return lits
 
     def solve(self, assumptions: Sequence[int] = ()) -> bool | None:

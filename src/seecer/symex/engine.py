@@ -92,9 +92,40 @@ _STRUCTURAL = {
 _EQUALITY = {"EQ", "EQL", "EQUAL"}
 
 
-def _nested_symbolic(value: Any) -> bool:
-    """A list (at any depth) that holds a symbolic value."""
-    return isinstance(value, tuple) and any(is_symbolic(v) or _nested_symbolic(v) for v in value)
+MAX_LIST_LENGTH = 1_000_000  # longer lists end the path as cut (`ValueLimit`)
+CACHE_SIZE = 1_000  # arguments bigger than this (in list nodes) are not cached
+
+
+class ValueLimit(StepLimit):
+    """A native built a list longer than MAX_LIST_LENGTH (`(setf x (append x x))` in
+    a loop): the path is cut before memory runs out."""
+
+    cut = (f"where a list grew past {MAX_LIST_LENGTH} elements", None)
+
+
+class _Shapes:
+    """Per run: whether a list holds a symbolic value at some depth, and its size in
+    list nodes (capped), computed once per list object. Lists are immutable and
+    usually built from lists seen before, so a plan that nests a value 10,000 deep
+    costs linear time, not quadratic (each native call once walked its whole
+    argument). The memo keeps the lists it has seen alive for the run."""
+
+    def __init__(self) -> None:
+        self.memo: dict[int, tuple[tuple, bool, int]] = {}
+
+    def of(self, value: Any) -> tuple[bool, int]:
+        if not isinstance(value, tuple):
+            return is_symbolic(value), 1
+        hit = self.memo.get(id(value))
+        if hit is not None and hit[0] is value:
+            return hit[1], hit[2]
+        symbolic, size = False, 1
+        for v in value:
+            sym, n = self.of(v)
+            symbolic = symbolic or sym
+            size = min(size + n, 1 << 30)
+        self.memo[id(value)] = (value, symbolic, size)
+        return symbolic, size
 
 
 def _choice(options: list[tuple[Any, Expr]], origin: str) -> Any:
@@ -145,6 +176,7 @@ class SymbolicInterpreter(Interpreter):
         # with its condition; settled where the merged branch ends (`_merged_if`).
         self._spec_failures: list[tuple[Failed, Expr]] = []
         self._fail_spans: dict[int, tuple[Any, Span | None]] = {}  # where failures were raised
+        self._shapes = _Shapes()
 
     # ------------------------------------------------------------ concretization
 
@@ -317,11 +349,14 @@ class SymbolicInterpreter(Interpreter):
     def apply(self, fn: Any, args: list[Any], span: Span | None) -> Any:
         name = fn.name if hasattr(fn, "name") and not isinstance(fn, str) else fn
         if isinstance(name, str) and name not in self.program.functions:
-            symbolic = any(is_symbolic(a) or _nested_symbolic(a) for a in args)
+            shapes = [self._shapes.of(a) for a in args]
+            symbolic = any(sym for sym, _ in shapes)
             if symbolic:
-                key = (name, tuple(args))
+                key: tuple | None = (name, tuple(args))
+                if sum(n for _, n in shapes) > CACHE_SIZE:
+                    key = None  # hashing it on every call would cost its size
                 try:
-                    handled = self.cache.get(key, _MISS)
+                    handled = self.cache.get(key, _MISS) if key is not None else _MISS
                 except TypeError:
                     key, handled = None, _MISS
                 if handled is _MISS:
@@ -344,6 +379,8 @@ class SymbolicInterpreter(Interpreter):
                 # A list function on a symbolic list (not just a symbolic element).
                 try:
                     return self._call_native(fn, name, args, span)
+                except StepLimit:
+                    raise
                 except Exception:  # noqa: BLE001 - e.g. CONS onto a symbolic list
                     lifted = self._lift(fn, name, args, span)
                     if lifted is not NOT_HANDLED:
@@ -356,7 +393,10 @@ class SymbolicInterpreter(Interpreter):
         value = self.sym_world.call_function(name, args, span)
         if value is not NOT_HANDLED:
             return value
-        return super().apply(fn, args, span)
+        value = super().apply(fn, args, span)
+        if isinstance(value, tuple) and len(value) > MAX_LIST_LENGTH:
+            raise ValueLimit(f"a list of {len(value)} elements", span)
+        return value
 
     def _lift(self, fn: Any, name: str, args: list[Any], span: Span | None) -> Any:
         """Apply a pure native to every combination of its symbolic arguments' values.
@@ -394,7 +434,9 @@ class SymbolicInterpreter(Interpreter):
             if failed is not None:
                 groups.setdefault(failed, []).append(expr)
                 continue
-            if name not in _STRUCTURAL and any(_nested_symbolic(v) for v in values):
+            if name not in _STRUCTURAL and any(
+                isinstance(v, tuple) and self._shapes.of(v)[0] for v in values
+            ):
                 # A list holding symbolic values: only the symbolic-aware natives apply.
                 result = self._symbolic_native(name, values)
                 if result is NOT_HANDLED:
@@ -405,6 +447,8 @@ class SymbolicInterpreter(Interpreter):
                     hash(result)
                 except TypeError:
                     return NOT_HANDLED  # an unhashable result: split instead
+                except StepLimit:
+                    raise
                 except Exception as exc:  # noqa: BLE001 - kept as a possible outcome
                     result = Failed(exc, tuple(values))
             if isinstance(result, SymChoice):

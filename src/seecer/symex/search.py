@@ -16,10 +16,11 @@ result incomplete, which the verdict reports as Unknown, never as Safe.
 from __future__ import annotations
 
 import enum
-import time as _time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
+
+from seecer.stopping import Budget, Interrupted
 
 
 class PathEnd(enum.Enum):
@@ -102,6 +103,9 @@ class Limits:
     max_paths: int = 10_000
     timeout: float | None = None
     cancelled: Callable[[], bool] | None = None  # polled before every run
+    # The run's budget, also checked inside paths (by whoever runs them): by
+    # default one made from `timeout` and `cancelled` when the search starts.
+    budget: Budget | None = None
 
 
 @dataclass
@@ -110,6 +114,8 @@ class Exploration:
     complete: bool = True
     stop_reason: str = ""
     runs: int = 0
+    interrupted: bool = False  # stopped by a deadline or Ctrl-C (inside a path, maybe)
+    stopped_at: int | None = None  # decisions made on the path the stop interrupted
     # Subtrees left to other explorations (split_at): (how many records came
     # before it in depth-first order, the prefix of choices that roots it).
     tasks: list[tuple[int, list[int]]] = field(default_factory=list)
@@ -146,24 +152,21 @@ def explore(
     out = Exploration()
     floor = len(root)
     prefix: list[int] = list(root)
-    start = _time.perf_counter()
+    budget = limits.budget or Budget(limits.timeout, limits.cancelled)
     while True:
         if out.paths >= limits.max_paths:
             out.complete = False
             out.stop_reason = f"path limit reached ({limits.max_paths} paths)"
             return out
-        if limits.timeout is not None and _time.perf_counter() - start > limits.timeout:
-            out.complete = False
-            out.stop_reason = f"timeout after {limits.timeout:g} s"
-            return out
-        if limits.cancelled is not None and limits.cancelled():
-            out.complete = False
-            out.stop_reason = "cancelled"
-            return out
+        why = budget.reason()
+        if why is not None:
+            return mark_interrupted(out, why, None)
         decider = Decider(prefix, split_at=split_at)
         out.runs += 1
         try:
             end, detail = run_path(decider)
+        except Interrupted as stop:
+            return mark_interrupted(out, stop.reason, len(decider.taken))
         except Infeasible:
             end, detail = PathEnd.INFEASIBLE, None
         except Split:
@@ -186,6 +189,16 @@ def explore(
         if nxt is None:
             return out
         prefix = nxt
+
+
+def mark_interrupted(out: Exploration, reason: str, decisions: int | None) -> Exploration:
+    """`out`, marked as stopped by a deadline or Ctrl-C (`reason`) on a path after
+    `decisions` decisions (None: between paths)."""
+    out.complete = False
+    out.interrupted = True
+    out.stop_reason = reason
+    out.stopped_at = decisions
+    return out
 
 
 def _backtrack(taken: list[Decision], floor: int = 0) -> list[int] | None:

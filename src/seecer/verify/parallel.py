@@ -18,13 +18,16 @@ from __future__ import annotations
 
 import multiprocessing
 import os
+import signal
 import sys
 import threading
 import time as _time
 from collections.abc import Callable
 from concurrent.futures import Future, ProcessPoolExecutor
+from concurrent.futures import TimeoutError as FuturesTimeout
 from typing import Any
 
+from seecer import stopping
 from seecer.symex.search import Exploration, PathRecord
 
 # What a worker process runs a task with: set in the parent just before forking.
@@ -93,24 +96,76 @@ def run_tasks(
     sys.stdout.flush()
     sys.stderr.flush()
     results: list[Any | None] = [None] * len(tasks)
+    pool = ProcessPoolExecutor(max_workers=jobs, mp_context=ctx, initializer=_worker_init)
+    stopped = False
     try:
-        with ProcessPoolExecutor(max_workers=jobs, mp_context=ctx) as pool:
-            futures: list[Future] = [pool.submit(_run_task, t, deadline) for t in tasks]
-            first_stop = len(tasks)
-            for i, fut in enumerate(futures):
-                if i > first_stop:
-                    fut.cancel()
-                    continue
-                results[i] = fut.result()
-                if stops(results[i]):
-                    first_stop = i
-                    _CANCEL.set()  # running later tasks give up at their next path
-                    for later in futures[i + 1 :]:
-                        later.cancel()
+        futures: list[Future] = [pool.submit(_run_task, t, deadline) for t in tasks]
+        first_stop = len(tasks)
+        for i, fut in enumerate(futures):
+            if i > first_stop:
+                fut.cancel()
+                continue
+            if not _wait(fut, deadline):
+                stopped = True  # Ctrl-C or the deadline: the parent reports what it has
+                break
+            results[i] = fut.result()
+            if stops(results[i]):
+                first_stop = i
+                _CANCEL.set()  # running later tasks give up at their next path
+                for later in futures[i + 1 :]:
+                    later.cancel()
+    except BaseException:
+        stopped = True
+        raise
     finally:
+        if stopped:
+            _CANCEL.set()
+            _terminate(pool)
+        else:
+            pool.shutdown(wait=True)
         _TASK_RUNNER = None
         _CANCEL = None
     return results
+
+
+GRACE = 1.0  # seconds a worker may overrun the deadline (a solver call that cannot stop)
+
+
+def _wait(fut: Future, deadline: float | None) -> bool:
+    """Wait for a task's result, polling for a requested stop (Ctrl-C) and the
+    deadline (plus GRACE); False when the parent must stop waiting."""
+    while True:
+        try:
+            fut.exception(timeout=0.1)
+            return True
+        except FuturesTimeout:
+            pass
+        if stopping.requested():
+            return False
+        if deadline is not None and _time.perf_counter() > deadline + GRACE:
+            return False
+
+
+def _terminate(pool: ProcessPoolExecutor) -> None:
+    """Stop every worker now and wait for them (a worker may be in a native solver
+    call that cannot be interrupted: SIGTERM ends it without freeing anything)."""
+    processes = list(getattr(pool, "_processes", {}).values())
+    for proc in processes:
+        if proc.is_alive():
+            proc.terminate()
+    pool.shutdown(wait=True, cancel_futures=True)
+    for proc in processes:
+        proc.join(timeout=5)
+        if proc.is_alive():
+            proc.kill()
+            proc.join()
+
+
+def _worker_init() -> None:
+    """In a worker: Ctrl-C is the parent's business (the parent terminates workers);
+    a KeyboardInterrupt here would print a traceback and leave the solver mid-call."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    stopping.reset()
 
 
 def merge(
@@ -144,6 +199,7 @@ def merge(
             if not part.complete:
                 out.complete = False
                 out.stop_reason = part.stop_reason
+                out.interrupted = part.interrupted
                 return out
         else:
             out.records.append(item)
@@ -152,6 +208,7 @@ def merge(
     if not top.complete:
         out.complete = False
         out.stop_reason = top.stop_reason
+        out.interrupted = top.interrupted
     return out
 
 

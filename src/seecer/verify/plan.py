@@ -26,6 +26,7 @@ from seecer.dec.domain import Domain, Sentence
 from seecer.dec.model import DecModel
 from seecer.dec.session import Session
 from seecer.errors import SeecerError
+from seecer.stopping import Budget, Interrupted
 from seecer.symex.engine import NOT_HANDLED, SymbolicError, SymbolicInterpreter
 from seecer.symex.knowledge import Knowledge
 from seecer.symex.search import (
@@ -36,6 +37,7 @@ from seecer.symex.search import (
     PathEnd,
     PathRecord,
     explore,
+    mark_interrupted,
 )
 from seecer.symex.values import FALSE, TRUE, Failed, SymBool, SymChoice, atom, conj, disj
 from seecer.verify import parallel
@@ -43,6 +45,7 @@ from seecer.verify.binding import Binding, Mapper
 from seecer.verify.counterexample import Counterexample, Violation, evaluate, find_instance
 from seecer.verify.properties import select_properties
 from seecer.verify.sequence import Verdict
+from seecer.verify.slices import SafetySlices
 
 
 @dataclass
@@ -61,6 +64,7 @@ class PlanOptions:
     split_at: int | None = None  # branchings searched before splitting (None: by jobs)
     merge: bool = True  # merge pure branches and symbolic performs instead of splitting
     allow_failure: bool = False  # turn the built-in properties (BUILTINS) off
+    started: float | None = None  # perf_counter() when the run began (the timeout counts from it)
 
 
 # Built-in properties of every plan, on by default (`--only` may name them,
@@ -202,7 +206,7 @@ class PlanVerifier:
         self.returnval = dom.symbols.get("ReturnVal")
         self._safe_through = self.session.tmin
         self._viol_cache: dict[tuple, GF] = {}
-        self._instances: dict[int, set] = {}  # the safety instances at each horizon
+        self.slices = SafetySlices(self.session, self.safety)
         self._options_cache: dict[tuple, list] = {}
         self._perform_checks: dict[tuple, bool] = {}
         self._native_cache: dict = {}
@@ -276,23 +280,31 @@ class PlanVerifier:
 
     def run(self) -> PlanResult:
         start = _time.perf_counter()
-        self._initial_check()
-        limits = Limits(self.options.max_paths, self.options.timeout)
+        self.budget = Budget(self.options.timeout, start=self.options.started or start)
+        self.session.backend.budget = self.budget
+        limits = Limits(self.options.max_paths, self.options.timeout, budget=self.budget)
+        try:
+            self._initial_check()
+        except Interrupted as stop:
+            return self._result(mark_interrupted(Exploration(), stop.reason, None), start)
 
         def stop(record: PathRecord) -> bool:
             if record.end is PathEnd.INCONSISTENT:
                 return True
             return record.end is PathEnd.VIOLATED and not self.options.all
 
-        st = self.session.stats
         self._worker_stats = [0, 0.0, 0.0]  # solver calls, ground s, solve s in workers
         if self.options.jobs > 1 and parallel.can_fork():
             exploration = self._explore_split(limits, stop)
         else:
             exploration = explore(self._run_path, limits, stop, self._progress_hook)
+        return self._result(exploration, start)
+
+    def _result(self, exploration: Exploration, start: float) -> PlanResult:
+        st = self.session.stats
         total = _time.perf_counter() - start
         verdict = self._verdict(exploration)
-        calls, ground, solve = self._worker_stats
+        calls, ground, solve = getattr(self, "_worker_stats", (0, 0.0, 0.0))
         return PlanResult(
             verdict,
             exploration,
@@ -325,7 +337,9 @@ class PlanVerifier:
             self.counterexamples, self.reasons, self.inconsistency = [], [], None
             before = (st.solver_calls, st.ground_seconds, st.solve_seconds)
             left = None if deadline is None else max(0.0, deadline - _time.perf_counter())
-            task_limits = Limits(limits.max_paths, left, parallel.cancelled)
+            self.budget = Budget(left, parallel.cancelled)
+            self.session.backend.budget = self.budget
+            task_limits = Limits(limits.max_paths, left, parallel.cancelled, self.budget)
             ex = explore(self._run_path, task_limits, stop, root=prefix)
             for r in ex.records:
                 if r.end is PathEnd.DONE:
@@ -348,6 +362,9 @@ class PlanVerifier:
         self.counterexamples = [r.detail for r in merged.records if r.end is PathEnd.VIOLATED]
         bad = [r.detail for r in merged.records if r.end is PathEnd.INCONSISTENT]
         self.inconsistency = bad[0] if bad else None
+        why = self.budget.reason()
+        if why is not None and not merged.complete:
+            merged.interrupted, merged.stop_reason = True, why  # the parent's deadline, Ctrl-C
         if merged.complete and merged.paths > limits.max_paths:
             merged.complete = False
             merged.stop_reason = f"path limit reached ({limits.max_paths} paths)"
@@ -359,7 +376,9 @@ class PlanVerifier:
         if self.counterexamples:
             return Verdict.UNSAFE
         reasons = self.reasons
-        if not ex.complete:
+        if ex.interrupted:
+            reasons.append(f"{ex.stop_reason} ({_explored(ex)})")
+        elif not ex.complete:
             reasons.append(ex.stop_reason)
         reasons.extend(_cut_reasons(ex))
         n = ex.count(PathEnd.UNKNOWN)
@@ -395,6 +414,7 @@ class PlanVerifier:
             self.program, world, _Oracle(self), self.options.max_steps, self._native_cache
         )
         interp.merge_branches = self.options.merge
+        interp.poll = self.budget.check
         try:
             try:
                 trace = interp.run(self.options.entry, self._inputs())
@@ -414,8 +434,9 @@ class PlanVerifier:
             self._ensure_consistent()
         except _Stop as stop:
             return stop.end, stop.detail
-        except StepLimit:
-            return PathEnd.CUT, ("evaluation steps", self.options.max_steps, "--max-steps")
+        except StepLimit as exc:
+            steps = (f"after {self.options.max_steps} evaluation steps", "--max-steps")
+            return PathEnd.CUT, getattr(exc, "cut", steps)
         return PathEnd.DONE, trace
 
     def _builtin_violation(self, name: str, detail: str, taken) -> None:
@@ -496,7 +517,7 @@ class PlanVerifier:
             raise Unsupported("a perform inside PAR after a decision on a sibling", span)
         self._commit()
         if step >= self.options.max_depth:
-            raise _Stop(PathEnd.CUT, ("depth", self.options.max_depth, "--max-depth")) from None
+            raise _Stop(PathEnd.CUT, (f"at depth {self.options.max_depth}", "--max-depth"))
         self.pending = (step, list(entries), [defined])
 
     def _return_value(self, step: int) -> Any:
@@ -619,7 +640,7 @@ class PlanVerifier:
 
     # ------------------------------------------------------------ properties
 
-    def _to_refute(self, kind: str, viols: dict[str, GF]) -> GF:
+    def _to_refute(self, kind: str, props: list[Sentence]) -> GF:
         """What a check at this horizon must refute: every violating instance, or
         for safety, only the instances not refuted at the horizon before.
 
@@ -628,22 +649,30 @@ class PlanVerifier:
         the next (`Session.grows_from`), an instance (an identical ground formula)
         refuted at h-1 has no model at h either. An instance whose ground form
         changes with the horizon (e.g. it quantifies over time) is a new formula,
-        so it is checked again."""
+        so it is checked again. The new instances come from `SafetySlices`, which
+        grounds only the last timepoints' slices: O(1) per timepoint."""
         s = self.session
         h = s.horizon
-        incremental = (
-            kind == "safety" and self._safe_through == h - 1 and h > s.tmin and s.grows_from(h - 1)
-        )
+        if kind != "safety":
+            key = ("to refute", kind, h)
+            g = self._viol_cache.get(key)
+            if g is None:
+                g = mk_or(_disjuncts(self._violation(p) for p in props))
+                self._viol_cache[key] = g
+            return g
+        incremental = self._safe_through == h - 1 and h > s.tmin and s.grows_from(h - 1)
         key = ("to refute", kind, h, incremental)
         g = self._viol_cache.get(key)
         if g is not None:
             return g
-        instances = _disjuncts(viols.values())
-        if kind == "safety":
-            self._instances[h] = set(instances)
+        instances = None
         if incremental:
-            before = self._instances[h - 1]
-            instances = [i for i in instances if i not in before]
+            try:
+                instances = self.slices.new_instances()
+            except KeyError:  # h-1 was not ground here (a worker that replayed it)
+                instances = None
+        if instances is None:
+            instances = self.slices.instances()
         g = self._viol_cache[key] = mk_or(instances)
         return g
 
@@ -660,8 +689,7 @@ class PlanVerifier:
             return
         self.replay.sync()
         s = self.session
-        viols = {p.name: self._violation(p) for p in props}
-        any_viol = self._to_refute(kind, viols)
+        any_viol = self._to_refute(kind, props)
         if any_viol is False:
             return
         lit = s.lit(any_viol)
@@ -671,7 +699,8 @@ class PlanVerifier:
         if not result:
             return
         true = s.backend.true_vars()
-        model = s.model()
+        model = s.model()  # read before grounding more: new clauses void the model
+        viols = {p.name: self._violation(p) for p in props}  # which properties fail
         violations: list[Violation] = []
         for p in props:
             if evaluate(viols[p.name], true):
@@ -881,6 +910,15 @@ def _selected(dom: Domain, options: PlanOptions) -> tuple[list[Sentence], list[s
     return props, builtins
 
 
+def _explored(ex: Exploration) -> str:
+    """What a stopped search explored: "3 paths explored, stopped inside path 4
+    after 12 decisions"."""
+    paths = f"{ex.paths} path{'s' if ex.paths != 1 else ''} explored"
+    if ex.stopped_at is not None:
+        return f"{paths}, stopped inside path {ex.paths + 1} after {ex.stopped_at} decisions"
+    return paths
+
+
 def _cut_reasons(ex: Exploration) -> list[str]:
     """One reason per limit that cut paths, naming the limit and its flag:
     "1 path cut at depth 1000 (--max-depth)"."""
@@ -891,10 +929,9 @@ def _cut_reasons(ex: Exploration) -> list[str]:
     out = []
     for detail, n in cuts.items():
         paths = f"{n} path{'s' if n != 1 else ''} cut"
-        if isinstance(detail, tuple) and len(detail) == 3:
-            what, limit, flag = detail
-            where = f"at depth {limit}" if what == "depth" else f"after {limit} {what}"
-            out.append(f"{paths} {where} ({flag})")
+        if isinstance(detail, tuple) and len(detail) == 2:
+            where, flag = detail
+            out.append(f"{paths} {where}" + (f" ({flag})" if flag else ""))
         else:
             out.append(f"{paths} by a limit")
     return out

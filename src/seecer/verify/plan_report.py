@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from seecer.stopping import INTERRUPTED
 from seecer.verify.plan import PlanCounterexample, PlanResult
 from seecer.verify.properties import property_text
 
@@ -36,7 +37,10 @@ def _counterexample_lines(k: int, cx: PlanCounterexample) -> list[str]:
 
 def text_report(result: PlanResult) -> str:
     ex = result.exploration
-    lines = [f"{result.verdict.title}: " + _headline(result)]
+    if interrupted(result):
+        lines = ["Interrupted: no verdict (the search was stopped before it finished)"]
+    else:
+        lines = [f"{result.verdict.title}: " + _headline(result)]
     lines.append(
         f"paths: {result.paths} explored ({ex.count_infeasible()} infeasible branches pruned), "
         f"solver calls: {result.solver_calls}"
@@ -54,6 +58,11 @@ def text_report(result: PlanResult) -> str:
         lines.append("")
         lines.extend(_counterexample_lines(k, cx))
     return "\n".join(lines)
+
+
+def interrupted(result: PlanResult) -> bool:
+    """Was the search stopped by Ctrl-C (not by a limit)?"""
+    return result.exploration.interrupted and result.exploration.stop_reason == INTERRUPTED
 
 
 def _headline(result: PlanResult) -> str:
@@ -79,6 +88,7 @@ def json_report(result: PlanResult) -> dict:
         "properties": [{"name": p.name, "kind": p.kind} for p in result.properties]
         + [{"name": name, "kind": "built-in"} for name in result.builtins],
         "reasons": result.reasons,
+        "interrupted": interrupted(result),
         "counterexample": result.counterexample.to_json() if result.counterexample else None,
         "counterexamples": [cx.to_json() for cx in result.counterexamples],
     }

@@ -36,8 +36,10 @@ from types import SimpleNamespace
 
 from pysat.solvers import Solver
 
+from seecer import stopping
 from seecer.dec import ir
 from seecer.dec import syntax as st
+from seecer.dec.backends import interruptible
 from seecer.dec.cnf import GF
 from seecer.dec.domain import Domain, Sentence
 from seecer.dec.encode import Encoder, Encoding
@@ -325,6 +327,8 @@ class _Sat:
         self.deadline = deadline
         self.calls = 0
         self.seen = len(clauses)
+        self.interruptible = interruptible(self.solver)
+        stopping.watch(self)  # Ctrl-C interrupts a running call
 
     def sync(self, enc: Encoding) -> None:
         """Add the clauses appended to the encoding since the solver last saw it."""
@@ -335,8 +339,16 @@ class _Sat:
     def solve(self, assumptions: list[int] = ()) -> bool:  # type: ignore[assignment]
         """True (a model) or False (none); raises _Limit when the deadline is hit."""
         self.calls += 1
+        if stopping.requested():
+            raise _Limit
         if self.deadline is None:
-            return bool(self.solver.solve(assumptions=list(assumptions)))
+            if not self.interruptible:
+                return bool(self.solver.solve(assumptions=list(assumptions)))
+            r = self.solver.solve_limited(assumptions=list(assumptions), expect_interrupt=True)
+            self.solver.clear_interrupt()
+            if r is None:
+                raise _Limit
+            return bool(r)
         remaining = self.deadline - _time.monotonic()
         if remaining <= 0:
             raise _Limit
@@ -351,11 +363,18 @@ class _Sat:
             raise _Limit
         return bool(r)
 
+    def interrupt(self) -> None:
+        """Make a running call return soon (Ctrl-C); a no-op for CaDiCaL."""
+        solver = self.solver
+        if self.interruptible and solver is not None:
+            solver.interrupt()
+
     def model(self) -> set[int]:
         return {lit for lit in (self.solver.get_model() or []) if lit > 0}
 
     def close(self) -> None:
-        self.solver.delete()
+        solver, self.solver = self.solver, None  # type: ignore[assignment]
+        solver.delete()  # no longer reachable from interrupt()
 
 
 @dataclass
@@ -564,7 +583,11 @@ def verify_sequence(
         result.verdict = Verdict.UNSAFE
     elif limit_hit:
         result.verdict = Verdict.UNKNOWN
-        result.reason = f"the solver was interrupted by the timeout ({timeout:g}s)"
+        result.reason = (
+            "interrupted (Ctrl-C)"
+            if stopping.requested()
+            else f"the solver was interrupted by the timeout ({timeout:g}s)"
+        )
     else:
         result.verdict = Verdict.SAFE
     result.variables = enc.num_vars
