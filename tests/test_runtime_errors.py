@@ -202,3 +202,31 @@ def test_text_report_lists_builtins(capsys, tmp_path: Path) -> None:
     builtins = "NoRuntimeError (built-in), NoUncaughtFailure (built-in)"
     assert f"properties: Fine (safety), {builtins}" in out
     assert "NoRuntimeError (built-in) fails at timepoint 1" in out
+
+
+def test_a_symbolic_input_takes_every_value_apart(capsys, tmp_path: Path) -> None:
+    """An entry parameter over a sort is one path per value. Its options once all
+    had the condition TRUE, so `(eq a :b)` was true for every value and the
+    other branch was never explored (a false Safe)."""
+    plan = tmp_path / "plan.lisp"
+    plan.write_text("(defun main (a)\n  (if (eq a :b) 1 (car a)))\n")
+    env = tmp_path / "look.e"
+    env.write_text(ENV)
+    code, data = verify(capsys, plan, env, "--input", "a=place")
+    assert (code, data["verdict"]) == (1, "unsafe")
+    assert data["counterexample"]["inputs"] == {"a": ":A"}
+    plan.write_text(
+        "(defun main (a)\n  (if (eq a :b) 1 (exe:perform (desig:a motion (type look)))))\n"
+    )
+    code, data = verify(capsys, plan, env, "--input", "a=place")
+    assert (code, data["verdict"], data["paths"]) == (0, "safe", 2)
+
+
+def test_an_unchecked_abort_is_noted(capsys, tmp_path: Path) -> None:
+    plan, env = write(tmp_path, PLANS["fail-on-b"][0])
+    code, data = verify(capsys, plan, env, "--allow-failure")
+    assert (code, data["verdict"], data["paths"]) == (0, "safe", 2)
+    (note,) = data["notes"]
+    assert note.startswith("1 path ended in an uncaught failure (NoUncaughtFailure not checked)")
+    code, data = verify(capsys, plan, env, "--only", "Fine", "--jobs", "2")
+    assert (code, data["verdict"], len(data["notes"])) == (0, "safe", 1)

@@ -75,6 +75,15 @@ NO_UNCAUGHT_FAILURE = "NoUncaughtFailure"
 BUILTINS = (NO_RUNTIME_ERROR, NO_UNCAUGHT_FAILURE)
 
 
+@dataclass(frozen=True)
+class Aborted:
+    """How a path ended that reached a run-time error or an uncaught failure while
+    the built-in property for it was not checked (`--allow-failure`, `--only`)."""
+
+    builtin: str  # NO_RUNTIME_ERROR or NO_UNCAUGHT_FAILURE
+    text: str
+
+
 class Unsupported(CplError):
     """A plan the verifier cannot execute symbolically (a located limitation, exit 2)."""
 
@@ -127,6 +136,7 @@ class PlanResult:
     total_seconds: float
     inconsistency: Any = None
     builtins: list[str] = field(default_factory=list)  # the built-in properties checked
+    notes: list[str] = field(default_factory=list)  # paths that ended in an unchecked error
 
     @property
     def paths(self) -> int:
@@ -246,7 +256,11 @@ class PlanVerifier:
         fn = self.program.functions[self.options.entry.upper()]
         given = {k.upper(): v for k, v in self.options.inputs.items()}
         names = list(fn.params.required) + [n for n, _ in fn.params.optional if n in given]
-        return [self._input_value(n, given[n]) for n in names]
+        values = [self._input_value(n, given[n]) for n in names]
+        # An input over a sort is decided first, one path per value: its options'
+        # conditions are all TRUE (nothing in the environment tells them apart), so
+        # lifted over (`(eq a :b)`), it would be every value at once.
+        return [self.choose(v, fn.span) if isinstance(v, SymChoice) else v for v in values]
 
     def _input_value(self, name: str, spec: str) -> Any:
         dom = self.dom
@@ -317,6 +331,7 @@ class PlanVerifier:
             total,
             self.inconsistency,
             list(self.builtins),
+            _notes(exploration),
         )
 
     def _explore_split(self, limits: Limits, stop) -> Exploration:
@@ -342,7 +357,7 @@ class PlanVerifier:
             task_limits = Limits(limits.max_paths, left, parallel.cancelled, self.budget)
             ex = explore(self._run_path, task_limits, stop, root=prefix)
             for r in ex.records:
-                if r.end is PathEnd.DONE:
+                if r.end is PathEnd.DONE and not isinstance(r.detail, Aborted):
                     r.detail = None  # the concrete trace: not needed by the parent
             after = (st.solver_calls, st.ground_seconds, st.solve_seconds)
             return ex, self.reasons, tuple(a - b for a, b in zip(after, before, strict=True))
@@ -422,14 +437,15 @@ class PlanVerifier:
                 raise
             except CplError as exc:  # a run-time error: the run ends here
                 self._commit()
-                if NO_RUNTIME_ERROR in self.builtins:
-                    self._builtin_violation(NO_RUNTIME_ERROR, _error_text(exc), decider.taken)
-                trace = interp.trace
+                aborted = Aborted(NO_RUNTIME_ERROR, _error_text(exc))
             else:
                 self._commit()
-                if trace.failure is not None and NO_UNCAUGHT_FAILURE in self.builtins:
+                aborted = None
+                if trace.failure is not None:
                     text = _failure_text(trace.failure, interp.failure_span(trace.failure))
-                    self._builtin_violation(NO_UNCAUGHT_FAILURE, text, decider.taken)
+                    aborted = Aborted(NO_UNCAUGHT_FAILURE, text)
+            if aborted is not None and aborted.builtin in self.builtins:
+                self._builtin_violation(aborted.builtin, aborted.text, decider.taken)
             self._check(self.goals, "goal", decider.taken)
             self._ensure_consistent()
         except _Stop as stop:
@@ -437,7 +453,7 @@ class PlanVerifier:
         except StepLimit as exc:
             steps = (f"after {self.options.max_steps} evaluation steps", "--max-steps")
             return PathEnd.CUT, getattr(exc, "cut", steps)
-        return PathEnd.DONE, trace
+        return PathEnd.DONE, aborted or trace
 
     def _builtin_violation(self, name: str, detail: str, taken) -> None:
         """The path reached a run-time error or an uncaught failure: a counterexample
@@ -908,6 +924,24 @@ def _selected(dom: Domain, options: PlanOptions) -> tuple[list[Sentence], list[s
     props = select_properties(dom, others) if others or not named else []
     builtins = [] if options.allow_failure else [n for n in BUILTINS if n in named]
     return props, builtins
+
+
+def _notes(ex: Exploration) -> list[str]:
+    """Paths that ended in a run-time error or an uncaught failure nobody checked:
+    not a verdict, but the user should know the plan aborts there."""
+    ended: dict[str, list[Aborted]] = {}
+    for r in ex.records:
+        if r.end is PathEnd.DONE and isinstance(r.detail, Aborted):
+            ended.setdefault(r.detail.builtin, []).append(r.detail)
+    out = []
+    for builtin, items in ended.items():
+        what = "a run-time error" if builtin == NO_RUNTIME_ERROR else "an uncaught failure"
+        n = len(items)
+        out.append(
+            f"{n} path{'s' if n != 1 else ''} ended in {what} ({builtin} not checked), "
+            f"the first: {items[0].text}"
+        )
+    return out
 
 
 def _explored(ex: Exploration) -> str:

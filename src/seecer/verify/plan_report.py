@@ -54,6 +54,8 @@ def text_report(result: PlanResult) -> str:
     lines.append("properties: " + ", ".join(names))
     for reason in result.reasons:
         lines.append(f"unknown because: {reason}")
+    for note in result.notes:
+        lines.append(f"note: {note}")
     for k, cx in enumerate(result.counterexamples, start=1):
         lines.append("")
         lines.extend(_counterexample_lines(k, cx))
@@ -89,6 +91,7 @@ def json_report(result: PlanResult) -> dict:
         + [{"name": name, "kind": "built-in"} for name in result.builtins],
         "reasons": result.reasons,
         "interrupted": interrupted(result),
+        "notes": result.notes,
         "counterexample": result.counterexample.to_json() if result.counterexample else None,
         "counterexamples": [cx.to_json() for cx in result.counterexamples],
     }
