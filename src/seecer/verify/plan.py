@@ -13,6 +13,7 @@ touching the solver, pops back to where it diverges, and continues from there.
 
 from __future__ import annotations
 
+import gc
 import time as _time
 from dataclasses import dataclass, field
 from typing import Any
@@ -293,6 +294,19 @@ class PlanVerifier:
             self.progress(ex.paths, len(record.decisions), self.session.stats.solver_calls)
 
     def run(self) -> PlanResult:
+        """Verify the plan (the garbage collector's young generations are made
+        larger meanwhile: the run keeps every ground formula alive, and with the
+        default thresholds the collector's passes over them made each timepoint of
+        a deep path cost more than the one before; measured in
+        benchmarks/deep_path.py)."""
+        previous = gc.get_threshold()
+        gc.set_threshold(max(previous[0], 100_000), max(previous[1], 50), max(previous[2], 100))
+        try:
+            return self._run()
+        finally:
+            gc.set_threshold(*previous)
+
+    def _run(self) -> PlanResult:
         start = _time.perf_counter()
         self.budget = Budget(self.options.timeout, start=self.options.started or start)
         self.session.backend.budget = self.budget
