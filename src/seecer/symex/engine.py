@@ -94,6 +94,7 @@ _EQUALITY = {"EQ", "EQL", "EQUAL"}
 
 MAX_LIST_LENGTH = 1_000_000  # longer lists end the path as cut (`ValueLimit`)
 CACHE_SIZE = 1_000  # arguments bigger than this (in list nodes) are not cached
+FAIL_SPANS = 4_096  # failures whose `cpl:fail` location a run remembers
 
 
 class ValueLimit(StepLimit):
@@ -292,6 +293,8 @@ class SymbolicInterpreter(Interpreter):
         try:
             return super()._fail(e, env)
         except CplFailure as f:
+            if len(self._fail_spans) >= FAIL_SPANS:
+                self._fail_spans.clear()  # a retry loop: only recent failures matter
             self._fail_spans[id(f.failure)] = (f.failure, e.span)
             raise
 
