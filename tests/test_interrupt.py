@@ -141,6 +141,17 @@ def test_timeout_interrupts_a_sat_call(files: Path) -> None:
     assert "unknown because: timeout after 1 s (0 paths explored)" in out
 
 
+def test_timeout_stops_jobs_workers(files: Path) -> None:
+    proc = seecer(
+        "verify", str(files / "branchy.lisp"), "--env", str(files / "look.e"),
+        "--timeout", "2", "--max-steps", "1000000000", "--jobs", "2", *INPUTS,
+    )  # fmt: skip
+    out, err = proc.communicate(timeout=120)
+    assert proc.returncode == 3, err
+    assert "unknown because: timeout after 2 s" in out
+    assert group_gone(proc.pid)
+
+
 @pytest.mark.parametrize("whole_group", [True, False], ids=["ctrl-c", "kill-main"])
 def test_ctrl_c_on_verify(files: Path, whole_group: bool) -> None:
     proc = seecer(
