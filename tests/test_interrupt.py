@@ -188,6 +188,17 @@ def test_ctrl_c_on_sequence(files: Path) -> None:
     assert "seecer: interrupted" in err
 
 
+def test_ctrl_c_interrupts_a_sequence_sat_call(files: Path) -> None:
+    """glucose4 (the default of `sequence`) is interrupted in its call: the
+    summary is printed, no verdict claimed."""
+    (files / "php.e").write_text(pigeonhole(12))
+    proc = seecer("sequence", str(files / "php.e"), "Look")
+    code, out, err = interrupt(proc, True, after=3.0)
+    assert code == 130, (out, err)
+    assert "Traceback" not in out + err
+    assert "Unknown: interrupted (Ctrl-C)" in out
+
+
 def test_a_second_ctrl_c_exits_at_once(files: Path) -> None:
     (files / "php.e").write_text(pigeonhole(13) + "range time 0 0\n")
     proc = seecer("dec", str(files / "php.e"))  # CaDiCaL: its call cannot be interrupted
