@@ -10,4 +10,9 @@ class CplError(SeecerError):
 
 
 class StepLimit(CplError):
-    """The concrete interpreter ran more steps than allowed (e.g. an unbounded retry)."""
+    """The concrete interpreter ran more steps than allowed (e.g. an unbounded retry).
+
+    `cut`, when set, says which limit stopped the run and the flag that raises it, as
+    the plan verifier's reasons name it ("at depth 1000", "--max-depth")."""
+
+    cut: tuple[str, str] | None = None

@@ -17,8 +17,8 @@ from collections.abc import Sequence
 from typing import Any, Protocol
 
 from seecer.cpl import core as c
-from seecer.cpl.errors import StepLimit
-from seecer.cpl.interp import Env, Interpreter, Performed
+from seecer.cpl.errors import CplError, StepLimit
+from seecer.cpl.interp import CplFailure, Env, Interpreter, Performed
 from seecer.cpl.lispnatives import PASS_THROUGH
 from seecer.cpl.values import DesignatorValue, Pose, Vec3
 from seecer.dec.syntax import Span
@@ -56,6 +56,16 @@ class SymWorld(Protocol):
     def call_function(self, name: str, args: list[Any], span: Span | None) -> Any: ...
 
 
+class SymbolicError(CplError):
+    """A run-time error the plan raises on some values of a symbolic argument
+    (`values`: the arguments that raise it), on the path whose condition makes
+    those values the actual ones."""
+
+    def __init__(self, message: str, span: Span | None, values: tuple = ()) -> None:
+        super().__init__(message, span)
+        self.values = values
+
+
 NOT_HANDLED = object()
 _MISS = object()
 LIFT_LIMIT = 512
@@ -83,9 +93,41 @@ _STRUCTURAL = {
 _EQUALITY = {"EQ", "EQL", "EQUAL"}
 
 
-def _nested_symbolic(value: Any) -> bool:
-    """A list (at any depth) that holds a symbolic value."""
-    return isinstance(value, tuple) and any(is_symbolic(v) or _nested_symbolic(v) for v in value)
+MAX_LIST_LENGTH = 1_000_000  # longer lists end the path as cut (`ValueLimit`)
+CACHE_SIZE = 1_000  # arguments bigger than this (in list nodes) are not cached
+FAIL_SPANS = 4_096  # failures whose `cpl:fail` location a run remembers
+
+
+class ValueLimit(StepLimit):
+    """A native built a list longer than MAX_LIST_LENGTH (`(setf x (append x x))` in
+    a loop): the path is cut before memory runs out."""
+
+    cut = (f"where a list grew past {MAX_LIST_LENGTH} elements", None)
+
+
+class _Shapes:
+    """Per run: whether a list holds a symbolic value at some depth, and its size in
+    list nodes (capped), computed once per list object. Lists are immutable and
+    usually built from lists seen before, so a plan that nests a value 10,000 deep
+    costs linear time, not quadratic (each native call once walked its whole
+    argument). The memo keeps the lists it has seen alive for the run."""
+
+    def __init__(self) -> None:
+        self.memo: dict[int, tuple[tuple, bool, int]] = {}
+
+    def of(self, value: Any) -> tuple[bool, int]:
+        if not isinstance(value, tuple):
+            return is_symbolic(value), 1
+        hit = self.memo.get(id(value))
+        if hit is not None and hit[0] is value:
+            return hit[1], hit[2]
+        symbolic, size = False, 1
+        for v in value:
+            sym, n = self.of(v)
+            symbolic = symbolic or sym
+            size = min(size + n, 1 << 30)
+        self.memo[id(value)] = (value, symbolic, size)
+        return symbolic, size
 
 
 def _choice(options: list[tuple[Any, Expr]], origin: str) -> Any:
@@ -133,6 +175,11 @@ class SymbolicInterpreter(Interpreter):
         self.speculating = 0  # inside a branch evaluated for merging: no decisions
         self.opaque_calls = 0  # calls of externals so far in this run (numbers their values)
         self.merge_branches = True
+        # While speculating: the failures met in the branch being evaluated, each
+        # with its condition; settled where the merged branch ends (`_merged_if`).
+        self._spec_failures: list[tuple[Failed, Expr]] = []
+        self._fail_spans: dict[int, tuple[Any, Span | None]] = {}  # where failures were raised
+        self._shapes = _Shapes()
 
     # ------------------------------------------------------------ concretization
 
@@ -169,6 +216,58 @@ class SymbolicInterpreter(Interpreter):
             )
         return value
 
+    def settle(self, value: Any, span: Span | None) -> Any:
+        """A native's symbolic result with its failures settled, as the concrete
+        interpreter raises at the call: the options that fail end the path with
+        their error (when the path allows them), the others go on.
+
+        While speculating (a branch evaluated for merging) no decision is made:
+        the failures are noted with their conditions and settled where the
+        merged branch ends; nothing observable happens in between (the branch
+        only computes a value)."""
+        if isinstance(value, Failed):
+            if self.speculating:
+                raise merge.Unmergeable()
+            self._raise(value, span)
+        if not isinstance(value, SymChoice):
+            return value
+        failed = [(v, cond) for v, cond in value.options if isinstance(v, Failed)]
+        if not failed:
+            return value
+        rest = [(v, cond) for v, cond in value.options if not isinstance(v, Failed)]
+        if not rest:
+            if self.speculating:
+                raise merge.Unmergeable()
+            self._raise(self._which_failure(failed, value.origin, span), span)
+        if self.speculating:
+            self._spec_failures.extend(failed)
+        else:
+            self._settle_failures(failed, value.origin, span)
+        return _value_of(rest, value.origin)
+
+    def _settle_failures(
+        self, failed: list[tuple[Failed, Expr]], origin: str, span: Span | None
+    ) -> None:
+        """Decide whether the path takes one of the failures (it then ends with its
+        error); otherwise the path goes on with the failures' conditions false."""
+        fails = SymBool(disj(cond for _, cond in failed), f"{origin} fails")
+        if self.oracle.truth(fails, span):
+            self._raise(self._which_failure(failed, origin, span), span)
+
+    def _which_failure(
+        self, failed: list[tuple[Failed, Expr]], origin: str, span: Span | None
+    ) -> Failed:
+        if len(failed) == 1:
+            return failed[0][0]
+        return self.oracle.choose(SymChoice("error", tuple(failed), f"{origin} fails"), span)
+
+    @staticmethod
+    def _raise(failed: Failed, span: Span | None) -> None:
+        error = failed.error
+        if isinstance(error, CplError):
+            raise SymbolicError(error.message, error.span or span, failed.values) from None
+        raise error
+
     def _truthy(self, value: Any, span: Span | None) -> bool:
         if isinstance(value, externals.Opaque):
             if self.speculating:
@@ -201,6 +300,20 @@ class SymbolicInterpreter(Interpreter):
 
     # ------------------------------------------------------------ overridden forms
 
+    def _fail(self, e: c.Fail, env: Env) -> Any:
+        try:
+            return super()._fail(e, env)
+        except CplFailure as f:
+            if len(self._fail_spans) >= FAIL_SPANS:
+                self._fail_spans.clear()  # a retry loop: only recent failures matter
+            self._fail_spans[id(f.failure)] = (f.failure, e.span)
+            raise
+
+    def failure_span(self, failure: Any) -> Span | None:
+        """Where the plan raised this failure (`cpl:fail`), when it did."""
+        entry = self._fail_spans.get(id(failure))
+        return entry[1] if entry is not None and entry[0] is failure else None
+
     def _if(self, e: c.If, env: Env) -> Any:
         test = self.eval(e.test, env)
         if is_symbolic(test) and self.merge_branches:
@@ -216,19 +329,32 @@ class SymbolicInterpreter(Interpreter):
         memo = self.cache.setdefault("pure", {})
         if not (merge.pure(e.then, self.program, memo) and merge.pure(e.else_, self.program, memo)):
             return _MISS
+        outer = self._spec_failures
         self.speculating += 1
         try:
+            self._spec_failures = []
             then_value = self.eval(e.then, env)
+            then_failed = self._spec_failures
+            self._spec_failures = []
             else_value = self.eval(e.else_, env)
             if externals.find_opaque((then_value, else_value)) is not None:
                 return _MISS  # an external's value may be NIL: never an option of a merge
-            return _value_of(merge.merged(test, then_value, else_value), "(if ...)")
+            else_failed = self._spec_failures
+            value = _value_of(merge.merged(test, then_value, else_value), "(if ...)")
         except StepLimit:
             raise
         except Exception:  # noqa: BLE001 - a side needs a decision or fails: split instead
             return _MISS
         finally:
             self.speculating -= 1
+            self._spec_failures = outer
+        failed = merge.guarded(test, then_failed, else_failed)
+        if failed:
+            if self.speculating:
+                self._spec_failures.extend(failed)
+            else:
+                self._settle_failures(failed, "(if ...)", e.span)
+        return value
 
     def _loop(self, e: c.Loop, env: Env) -> Any:
         while self._truthy(self.eval(e.test, env), e.test.span):
@@ -248,11 +374,14 @@ class SymbolicInterpreter(Interpreter):
             return super().apply(fn, args, span)
         if isinstance(name, str) and name not in self.program.functions:
             externals.check_native_args(name, args, span)
-            symbolic = any(is_symbolic(a) or _nested_symbolic(a) for a in args)
+            shapes = [self._shapes.of(a) for a in args]
+            symbolic = any(sym for sym, _ in shapes)
             if symbolic:
-                key = (name, tuple(args))
+                key: tuple | None = (name, tuple(args))
+                if sum(n for _, n in shapes) > CACHE_SIZE:
+                    key = None  # hashing it on every call would cost its size
                 try:
-                    handled = self.cache.get(key, _MISS)
+                    handled = self.cache.get(key, _MISS) if key is not None else _MISS
                 except TypeError:
                     key, handled = None, _MISS
                 if handled is _MISS:
@@ -266,7 +395,7 @@ class SymbolicInterpreter(Interpreter):
                     if key is not None:
                         self.cache[key] = handled
                 if handled is not NOT_HANDLED:
-                    return handled
+                    return self.settle(handled, span)
             if name not in _STRUCTURAL and any(is_symbolic(a) for a in args):
                 args = [self.concrete(a, span) for a in args]
             elif name not in _STRUCTURAL:
@@ -275,10 +404,12 @@ class SymbolicInterpreter(Interpreter):
                 # A list function on a symbolic list (not just a symbolic element).
                 try:
                     return self._call_native(fn, name, args, span)
+                except StepLimit:
+                    raise
                 except Exception:  # noqa: BLE001 - e.g. CONS onto a symbolic list
                     lifted = self._lift(fn, name, args, span)
                     if lifted is not NOT_HANDLED:
-                        return lifted
+                        return self.settle(lifted, span)
                     args = [self.concrete(a, span) for a in args]
             return self._call_native(fn, name, args, span)
         return super().apply(fn, args, span)
@@ -317,7 +448,10 @@ class SymbolicInterpreter(Interpreter):
         value = self.sym_world.call_function(name, args, span)
         if value is not NOT_HANDLED:
             return value
-        return super().apply(fn, args, span)
+        value = super().apply(fn, args, span)
+        if isinstance(value, tuple) and len(value) > MAX_LIST_LENGTH:
+            raise ValueLimit(f"a list of {len(value)} elements", span)
+        return value
 
     def _lift(self, fn: Any, name: str, args: list[Any], span: Span | None) -> Any:
         """Apply a pure native to every combination of its symbolic arguments' values.
@@ -355,7 +489,9 @@ class SymbolicInterpreter(Interpreter):
             if failed is not None:
                 groups.setdefault(failed, []).append(expr)
                 continue
-            if name not in _STRUCTURAL and any(_nested_symbolic(v) for v in values):
+            if name not in _STRUCTURAL and any(
+                isinstance(v, tuple) and self._shapes.of(v)[0] for v in values
+            ):
                 # A list holding symbolic values: only the symbolic-aware natives apply.
                 result = self._symbolic_native(name, values)
                 if result is NOT_HANDLED:
@@ -366,8 +502,10 @@ class SymbolicInterpreter(Interpreter):
                     hash(result)
                 except TypeError:
                     return NOT_HANDLED  # an unhashable result: split instead
+                except StepLimit:
+                    raise
                 except Exception as exc:  # noqa: BLE001 - kept as a possible outcome
-                    result = Failed(exc)
+                    result = Failed(exc, tuple(values))
             if isinstance(result, SymChoice):
                 for v, cond in result.options:
                     groups.setdefault(v, []).append(conj((expr, cond)))

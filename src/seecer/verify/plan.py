@@ -13,6 +13,7 @@ touching the solver, pops back to where it diverges, and continues from there.
 
 from __future__ import annotations
 
+import gc
 import time as _time
 from dataclasses import dataclass, field
 from typing import Any
@@ -26,7 +27,8 @@ from seecer.dec.domain import Domain, Sentence
 from seecer.dec.model import DecModel
 from seecer.dec.session import Session
 from seecer.errors import SeecerError
-from seecer.symex.engine import NOT_HANDLED, SymbolicInterpreter
+from seecer.stopping import Budget, Interrupted
+from seecer.symex.engine import NOT_HANDLED, SymbolicError, SymbolicInterpreter
 from seecer.symex.externals import ExternalCut
 from seecer.symex.knowledge import Knowledge
 from seecer.symex.search import (
@@ -37,6 +39,7 @@ from seecer.symex.search import (
     PathEnd,
     PathRecord,
     explore,
+    mark_interrupted,
 )
 from seecer.symex.values import FALSE, TRUE, Failed, SymBool, SymChoice, atom, conj, disj
 from seecer.verify import parallel
@@ -44,6 +47,7 @@ from seecer.verify.binding import Binding, Mapper
 from seecer.verify.counterexample import Counterexample, Violation, evaluate, find_instance
 from seecer.verify.properties import select_properties
 from seecer.verify.sequence import Verdict
+from seecer.verify.slices import SafetySlices
 
 
 @dataclass
@@ -54,13 +58,36 @@ class PlanOptions:
     all: bool = False
     max_steps: int = 100_000
     max_paths: int = 10_000
-    max_depth: int = 200
+    max_depth: int = 1000
     timeout: float | None = None
     backend: str = "pysat"
     solver: str = "cadical153"
     jobs: int = 1  # worker processes for the path search (1: search in this process)
     split_at: int | None = None  # branchings searched before splitting (None: by jobs)
     merge: bool = True  # merge pure branches and symbolic performs instead of splitting
+    allow_failure: bool = False  # turn the built-in properties (BUILTINS) off
+    started: float | None = None  # perf_counter() when the run began (the timeout counts from it)
+
+
+# Built-in properties of every plan, on by default (`--only` may name them,
+# `--allow-failure` turns them off): a run-time error (a type error, a wrong
+# arity, ...) is never reached, and no plan failure escapes the entry function.
+NO_RUNTIME_ERROR = "NoRuntimeError"
+NO_UNCAUGHT_FAILURE = "NoUncaughtFailure"
+BUILTINS = (NO_RUNTIME_ERROR, NO_UNCAUGHT_FAILURE)
+
+
+@dataclass(frozen=True)
+class Aborted:
+    """How a path ended that reached a run-time error or an uncaught failure while
+    the built-in property for it was not checked (`--allow-failure`, `--only`)."""
+
+    builtin: str  # NO_RUNTIME_ERROR or NO_UNCAUGHT_FAILURE
+    text: str
+
+
+class Unsupported(CplError):
+    """A plan the verifier cannot execute symbolically (a located limitation, exit 2)."""
 
 
 @dataclass
@@ -113,6 +140,8 @@ class PlanResult:
     solve_seconds: float
     total_seconds: float
     inconsistency: Any = None
+    builtins: list[str] = field(default_factory=list)  # the built-in properties checked
+    notes: list[str] = field(default_factory=list)  # paths that ended in an unchecked error
 
     @property
     def paths(self) -> int:
@@ -179,7 +208,7 @@ class PlanVerifier:
         self.dom = dom
         self.options = options
         self.mapper = Mapper(dom, binding)
-        self.properties = select_properties(dom, options.only)
+        self.properties, self.builtins = _selected(dom, options)
         self.safety = [p for p in self.properties if p.kind == "safety"]
         self.goals = [p for p in self.properties if p.kind == "goal"]
         if "time" in dom.ranges:
@@ -192,7 +221,7 @@ class PlanVerifier:
         self.returnval = dom.symbols.get("ReturnVal")
         self._safe_through = self.session.tmin
         self._viol_cache: dict[tuple, GF] = {}
-        self._instances: dict[int, set] = {}  # the safety instances at each horizon
+        self.slices = SafetySlices(self.session, self.safety)
         self._options_cache: dict[tuple, list] = {}
         self._perform_checks: dict[tuple, bool] = {}
         self._native_cache: dict = {}
@@ -232,7 +261,11 @@ class PlanVerifier:
         fn = self.program.functions[self.options.entry.upper()]
         given = {k.upper(): v for k, v in self.options.inputs.items()}
         names = list(fn.params.required) + [n for n, _ in fn.params.optional if n in given]
-        return [self._input_value(n, given[n]) for n in names]
+        values = [self._input_value(n, given[n]) for n in names]
+        # An input over a sort is decided first, one path per value: its options'
+        # conditions are all TRUE (nothing in the environment tells them apart), so
+        # lifted over (`(eq a :b)`), it would be every value at once.
+        return [self.choose(v, fn.span) if isinstance(v, SymChoice) else v for v in values]
 
     def _input_value(self, name: str, spec: str) -> Any:
         dom = self.dom
@@ -265,24 +298,45 @@ class PlanVerifier:
             self.progress(ex.paths, len(record.decisions), self.session.stats.solver_calls)
 
     def run(self) -> PlanResult:
+        """Verify the plan (the garbage collector's young generations are made
+        larger meanwhile: the run keeps every ground formula alive, and with the
+        default thresholds the collector's passes over them made each timepoint of
+        a deep path cost more than the one before; measured in
+        benchmarks/deep_path.py)."""
+        previous = gc.get_threshold()
+        gc.set_threshold(max(previous[0], 100_000), max(previous[1], 50), max(previous[2], 100))
+        try:
+            return self._run()
+        finally:
+            gc.set_threshold(*previous)
+
+    def _run(self) -> PlanResult:
         start = _time.perf_counter()
-        self._initial_check()
-        limits = Limits(self.options.max_paths, self.options.timeout)
+        self.budget = Budget(self.options.timeout, start=self.options.started or start)
+        self.session.backend.budget = self.budget
+        limits = Limits(self.options.max_paths, self.options.timeout, budget=self.budget)
+        try:
+            self._initial_check()
+        except Interrupted as stop:
+            return self._result(mark_interrupted(Exploration(), stop.reason, None), start)
 
         def stop(record: PathRecord) -> bool:
             if record.end is PathEnd.INCONSISTENT:
                 return True
             return record.end is PathEnd.VIOLATED and not self.options.all
 
-        st = self.session.stats
         self._worker_stats = [0, 0.0, 0.0]  # solver calls, ground s, solve s in workers
         if self.options.jobs > 1 and parallel.can_fork():
             exploration = self._explore_split(limits, stop)
         else:
             exploration = explore(self._run_path, limits, stop, self._progress_hook)
+        return self._result(exploration, start)
+
+    def _result(self, exploration: Exploration, start: float) -> PlanResult:
+        st = self.session.stats
         total = _time.perf_counter() - start
         verdict = self._verdict(exploration)
-        calls, ground, solve = self._worker_stats
+        calls, ground, solve = getattr(self, "_worker_stats", (0, 0.0, 0.0))
         return PlanResult(
             verdict,
             exploration,
@@ -294,6 +348,8 @@ class PlanVerifier:
             st.solve_seconds + solve,
             total,
             self.inconsistency,
+            list(self.builtins),
+            _notes(exploration),
         )
 
     def _explore_split(self, limits: Limits, stop) -> Exploration:
@@ -314,10 +370,12 @@ class PlanVerifier:
             self.counterexamples, self.reasons, self.inconsistency = [], [], None
             before = (st.solver_calls, st.ground_seconds, st.solve_seconds)
             left = None if deadline is None else max(0.0, deadline - _time.perf_counter())
-            task_limits = Limits(limits.max_paths, left, parallel.cancelled)
+            self.budget = Budget(left, parallel.cancelled)
+            self.session.backend.budget = self.budget
+            task_limits = Limits(limits.max_paths, left, parallel.cancelled, self.budget)
             ex = explore(self._run_path, task_limits, stop, root=prefix)
             for r in ex.records:
-                if r.end is PathEnd.DONE:
+                if r.end is PathEnd.DONE and not isinstance(r.detail, Aborted):
                     r.detail = None  # the concrete trace: not needed by the parent
             after = (st.solver_calls, st.ground_seconds, st.solve_seconds)
             return ex, self.reasons, tuple(a - b for a, b in zip(after, before, strict=True))
@@ -337,6 +395,9 @@ class PlanVerifier:
         self.counterexamples = [r.detail for r in merged.records if r.end is PathEnd.VIOLATED]
         bad = [r.detail for r in merged.records if r.end is PathEnd.INCONSISTENT]
         self.inconsistency = bad[0] if bad else None
+        why = self.budget.reason()
+        if why is not None and not merged.complete:
+            merged.interrupted, merged.stop_reason = True, why  # the parent's deadline, Ctrl-C
         if merged.complete and merged.paths > limits.max_paths:
             merged.complete = False
             merged.stop_reason = f"path limit reached ({limits.max_paths} paths)"
@@ -348,15 +409,14 @@ class PlanVerifier:
         if self.counterexamples:
             return Verdict.UNSAFE
         reasons = self.reasons
-        if not ex.complete:
+        if ex.interrupted:
+            reasons.append(f"{ex.stop_reason} ({_explored(ex)})")
+        elif not ex.complete:
             reasons.append(ex.stop_reason)
-        for end, why in (
-            (PathEnd.CUT, "paths cut by a limit"),
-            (PathEnd.UNKNOWN, "solver calls without an answer"),
-        ):
-            n = ex.count(end)
-            if n:
-                reasons.append(f"{n} {why}")
+        reasons.extend(_cut_reasons(ex))
+        n = ex.count(PathEnd.UNKNOWN)
+        if n:
+            reasons.append(f"{n} solver calls without an answer")
         if reasons:
             return Verdict.UNKNOWN
         if ex.paths == 0:
@@ -388,9 +448,23 @@ class PlanVerifier:
             self.program, world, _Oracle(self), self.options.max_steps, self._native_cache
         )
         interp.merge_branches = self.options.merge
+        interp.poll = self.budget.check
         try:
-            trace = interp.run(self.options.entry, self._inputs())
-            self._commit()
+            try:
+                trace = interp.run(self.options.entry, self._inputs())
+            except (StepLimit, Unsupported):
+                raise
+            except CplError as exc:  # a run-time error: the run ends here
+                self._commit()
+                aborted = Aborted(NO_RUNTIME_ERROR, _error_text(exc))
+            else:
+                self._commit()
+                aborted = None
+                if trace.failure is not None:
+                    text = _failure_text(trace.failure, interp.failure_span(trace.failure))
+                    aborted = Aborted(NO_UNCAUGHT_FAILURE, text)
+            if aborted is not None and aborted.builtin in self.builtins:
+                self._builtin_violation(aborted.builtin, aborted.text, decider.taken)
             self._check(self.goals, "goal", decider.taken)
             self._ensure_consistent()
         except _Stop as stop:
@@ -400,9 +474,31 @@ class PlanVerifier:
                 self.reasons.append(exc.message)
             return PathEnd.CUT, None
         except StepLimit as exc:
-            self.reasons.append(f"a path exceeded --max-steps ({exc.message})")
-            return PathEnd.CUT, None
-        return PathEnd.DONE, trace
+            steps = (f"after {self.options.max_steps} evaluation steps", "--max-steps")
+            return PathEnd.CUT, exc.cut or steps
+        return PathEnd.DONE, aborted or trace
+
+    def _builtin_violation(self, name: str, detail: str, taken) -> None:
+        """The path reached a run-time error or an uncaught failure: a counterexample
+        of the built-in property, with a model of the path (initial state, actions)."""
+        self.replay.sync()
+        s = self.session
+        result = s.solve()
+        if result is None:
+            raise _Stop(PathEnd.UNKNOWN)
+        if result is False:
+            self._inconsistent(max(self.actions, default=0))
+        true = s.backend.true_vars()
+        model = s.model()
+        violation = Violation(name, "built-in", {}, s.horizon, None, detail=detail)
+        cx = PlanCounterexample(
+            Counterexample(model, [violation]),
+            self._inputs_text(model, taken),
+            self._path(taken),
+            self._actions_text(true),
+        )
+        self.counterexamples.append(cx)
+        raise _Stop(PathEnd.VIOLATED, cx)
 
     # ------------------------------------------------------------ timepoints
 
@@ -458,10 +554,10 @@ class PlanVerifier:
             self.action_spans.setdefault(step, []).append(span)
             return
         if self.pending is not None and step <= self.pending[0]:
-            raise CplError("a perform inside PAR after a decision on a sibling", span)
+            raise Unsupported("a perform inside PAR after a decision on a sibling", span)
         self._commit()
         if step >= self.options.max_depth:
-            raise _Stop(PathEnd.CUT, None) from None
+            raise _Stop(PathEnd.CUT, (f"at depth {self.options.max_depth}", "--max-depth"))
         self.pending = (step, list(entries), [defined])
         self.action_spans[step] = [span]
 
@@ -585,7 +681,7 @@ class PlanVerifier:
 
     # ------------------------------------------------------------ properties
 
-    def _to_refute(self, kind: str, viols: dict[str, GF]) -> GF:
+    def _to_refute(self, kind: str, props: list[Sentence]) -> GF:
         """What a check at this horizon must refute: every violating instance, or
         for safety, only the instances not refuted at the horizon before.
 
@@ -594,22 +690,30 @@ class PlanVerifier:
         the next (`Session.grows_from`), an instance (an identical ground formula)
         refuted at h-1 has no model at h either. An instance whose ground form
         changes with the horizon (e.g. it quantifies over time) is a new formula,
-        so it is checked again."""
+        so it is checked again. The new instances come from `SafetySlices`, which
+        grounds only the last timepoints' slices: O(1) per timepoint."""
         s = self.session
         h = s.horizon
-        incremental = (
-            kind == "safety" and self._safe_through == h - 1 and h > s.tmin and s.grows_from(h - 1)
-        )
+        if kind != "safety":
+            key = ("to refute", kind, h)
+            g = self._viol_cache.get(key)
+            if g is None:
+                g = mk_or(_disjuncts(self._violation(p) for p in props))
+                self._viol_cache[key] = g
+            return g
+        incremental = self._safe_through == h - 1 and h > s.tmin and s.grows_from(h - 1)
         key = ("to refute", kind, h, incremental)
         g = self._viol_cache.get(key)
         if g is not None:
             return g
-        instances = _disjuncts(viols.values())
-        if kind == "safety":
-            self._instances[h] = set(instances)
+        instances = None
         if incremental:
-            before = self._instances[h - 1]
-            instances = [i for i in instances if i not in before]
+            try:
+                instances = self.slices.new_instances()
+            except KeyError:  # h-1 was not ground here (a worker that replayed it)
+                instances = None
+        if instances is None:
+            instances = self.slices.instances()
         g = self._viol_cache[key] = mk_or(instances)
         return g
 
@@ -626,8 +730,7 @@ class PlanVerifier:
             return
         self.replay.sync()
         s = self.session
-        viols = {p.name: self._violation(p) for p in props}
-        any_viol = self._to_refute(kind, viols)
+        any_viol = self._to_refute(kind, props)
         if any_viol is False:
             return
         lit = s.lit(any_viol)
@@ -637,7 +740,8 @@ class PlanVerifier:
         if not result:
             return
         true = s.backend.true_vars()
-        model = s.model()
+        model = s.model()  # read before grounding more: new clauses void the model
+        viols = {p.name: self._violation(p) for p in props}  # which properties fail
         violations: list[Violation] = []
         for p in props:
             if evaluate(viols[p.name], true):
@@ -890,6 +994,83 @@ class PlanVerifier:
 
 
 _LINES: dict[str, list[str]] = {}
+
+
+def _selected(dom: Domain, options: PlanOptions) -> tuple[list[Sentence], list[str]]:
+    """The environment's properties and the built-in ones to check: `--only` names
+    either kind (only built-ins named: no environment property); `--allow-failure`
+    turns the built-ins off."""
+    only = options.only
+    if not only:
+        return select_properties(dom, None), [] if options.allow_failure else list(BUILTINS)
+    named = [n for n in only if n in BUILTINS]
+    others = [n for n in only if n not in BUILTINS]
+    props = select_properties(dom, others) if others or not named else []
+    builtins = [] if options.allow_failure else [n for n in BUILTINS if n in named]
+    return props, builtins
+
+
+def _notes(ex: Exploration) -> list[str]:
+    """Paths that ended in a run-time error or an uncaught failure nobody checked:
+    not a verdict, but the user should know the plan aborts there."""
+    ended: dict[str, list[Aborted]] = {}
+    for r in ex.records:
+        if r.end is PathEnd.DONE and isinstance(r.detail, Aborted):
+            ended.setdefault(r.detail.builtin, []).append(r.detail)
+    out = []
+    for builtin, items in ended.items():
+        what = "a run-time error" if builtin == NO_RUNTIME_ERROR else "an uncaught failure"
+        n = len(items)
+        out.append(
+            f"{n} path{'s' if n != 1 else ''} ended in {what} ({builtin} not checked), "
+            f"the first: {items[0].text}"
+        )
+    return out
+
+
+def _explored(ex: Exploration) -> str:
+    """What a stopped search explored: "3 paths explored, stopped inside path 4
+    after 12 decisions"."""
+    paths = f"{ex.paths} path{'s' if ex.paths != 1 else ''} explored"
+    if ex.stopped_at is not None:
+        return f"{paths}, stopped inside path {ex.paths + 1} after {ex.stopped_at} decisions"
+    return paths
+
+
+def _cut_reasons(ex: Exploration) -> list[str]:
+    """One reason per limit that cut paths, naming the limit and its flag:
+    "1 path cut at depth 1000 (--max-depth)"."""
+    cuts: dict[Any, int] = {}
+    for r in ex.records:
+        if r.end is PathEnd.CUT:
+            cuts[r.detail] = cuts.get(r.detail, 0) + 1
+    out = []
+    for detail, n in cuts.items():
+        paths = f"{n} path{'s' if n != 1 else ''} cut"
+        if isinstance(detail, tuple) and len(detail) == 2:
+            where, flag = detail
+            out.append(f"{paths} {where}" + (f" ({flag})" if flag else ""))
+        else:
+            out.append(f"{paths} by a limit")
+    return out
+
+
+def _error_text(exc: CplError) -> str:
+    """A run-time error as reported: where, what, and on which values."""
+    text = str(exc)
+    values = getattr(exc, "values", ()) if isinstance(exc, SymbolicError) else ()
+    if values:
+        from seecer.cpl.values import lisp_text
+
+        text += " (arguments: " + ", ".join(lisp_text(v) for v in values) + ")"
+    return "run-time error: " + text
+
+
+def _failure_text(failure, span) -> str:
+    """An uncaught plan failure as reported (where it was raised, when known)."""
+    where = f"{span}: " if span is not None else ""
+    message = f" {failure.message}" if failure.message else ""
+    return f"uncaught failure: {where}{failure.type}{message}"
 
 
 def _source_line(span) -> str:

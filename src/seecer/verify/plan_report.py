@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from seecer.stopping import INTERRUPTED
 from seecer.verify.plan import PlanCounterexample, PlanResult
 from seecer.verify.properties import property_text
 
@@ -13,6 +14,8 @@ def _counterexample_lines(k: int, cx: PlanCounterexample) -> list[str]:
         out.append(f"  {v.describe()}")
         if v.sentence is not None:
             out.append(f"    {v.sentence.span}: {property_text(v.sentence)}")
+        if v.detail:
+            out.append(f"    {v.detail}")
     if cx.inputs:
         out.append("  inputs: " + ", ".join(f"{k}={v}" for k, v in cx.inputs.items()))
     out.append("  initial state: " + (", ".join(c.initial_state()) or "(no fluent holds)"))
@@ -34,7 +37,10 @@ def _counterexample_lines(k: int, cx: PlanCounterexample) -> list[str]:
 
 def text_report(result: PlanResult) -> str:
     ex = result.exploration
-    lines = [f"{result.verdict.title}: " + _headline(result)]
+    if interrupted(result):
+        lines = ["Interrupted: no verdict (the search was stopped before it finished)"]
+    else:
+        lines = [f"{result.verdict.title}: " + _headline(result)]
     lines.append(
         f"paths: {result.paths} explored ({ex.count_infeasible()} infeasible branches pruned), "
         f"solver calls: {result.solver_calls}"
@@ -43,13 +49,22 @@ def text_report(result: PlanResult) -> str:
         f"time: {result.total_seconds:.2f} s (grounding {result.ground_seconds:.2f} s, "
         f"solving {result.solve_seconds:.2f} s)"
     )
-    lines.append("properties: " + ", ".join(f"{p.name} ({p.kind})" for p in result.properties))
+    names = [f"{p.name} ({p.kind})" for p in result.properties]
+    names += [f"{name} (built-in)" for name in result.builtins]
+    lines.append("properties: " + ", ".join(names))
     for reason in result.reasons:
         lines.append(f"unknown because: {reason}")
+    for note in result.notes:
+        lines.append(f"note: {note}")
     for k, cx in enumerate(result.counterexamples, start=1):
         lines.append("")
         lines.extend(_counterexample_lines(k, cx))
     return "\n".join(lines)
+
+
+def interrupted(result: PlanResult) -> bool:
+    """Was the search stopped by Ctrl-C (not by a limit)?"""
+    return result.exploration.interrupted and result.exploration.stop_reason == INTERRUPTED
 
 
 def _headline(result: PlanResult) -> str:
@@ -72,8 +87,11 @@ def json_report(result: PlanResult) -> dict:
         "time_s": round(result.total_seconds, 6),
         "grounding_s": round(result.ground_seconds, 6),
         "solving_s": round(result.solve_seconds, 6),
-        "properties": [{"name": p.name, "kind": p.kind} for p in result.properties],
+        "properties": [{"name": p.name, "kind": p.kind} for p in result.properties]
+        + [{"name": name, "kind": "built-in"} for name in result.builtins],
         "reasons": result.reasons,
+        "interrupted": interrupted(result),
+        "notes": result.notes,
         "counterexample": result.counterexample.to_json() if result.counterexample else None,
         "counterexamples": [cx.to_json() for cx in result.counterexamples],
     }
