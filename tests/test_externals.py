@@ -231,12 +231,14 @@ def test_an_external_as_a_designator_property_ranges_over_the_sort(tmp_path, cap
     # the oracle: each constant written in the plan
     literal = {p: verify(go.format(p))[1]["verdict"] for p in (":kitchen", ":hall", ":lab")}
     assert literal == {":kitchen": "safe", ":hall": "safe", ":lab": "unsafe"}
-    code, data = verify(go.format("(cram-tf:pick-a-place)"))
+    # CRAM reads a list in a designator as data, so the external's value is bound first
+    picked = "(let ((?p (cram-tf:pick-a-place))) {})".format(go.format("?p"))
+    code, data = verify(picked)
     assert (code, data["verdict"]) == (1, "unsafe")
     assert data["counterexamples"][0]["actions"] == {"0": ["GoTo(Lab)"]}
     # pinned by the binding to a safe place, it is Safe
     code, data = verify(
-        go.format("(cram-tf:pick-a-place)"), '[externals]\n"cram-tf:pick-a-place" = ":hall"\n'
+        picked, '[externals]\n"cram-tf:pick-a-place" = ":hall"\n'
     )
     assert (code, data["verdict"]) == (0, "safe")
     # the same external value twice: one choice, so going there twice is still one place

@@ -82,7 +82,9 @@ def test_type_errors_print_lisp_values(tmp_path: Path, capsys) -> None:
         "(defun main ()\n  (let ((x (+ :hall-shelf 1)))\n"
         "    (exe:perform (desig:an action (type left)))))\n"
     )
-    assert main(["verify", str(plan), "--env", str(VAC / "vacuum_plan.e")]) == 2
-    err = capsys.readouterr().err
-    assert f"{plan}:2:12: +: not a number: :HALL-SHELF" in err
-    assert "Keyword(" not in err and "Span(" not in err
+    # A reachable run-time error fails the built-in property NoRuntimeError (exit 1).
+    assert main(["verify", str(plan), "--env", str(VAC / "vacuum_plan.e")]) == 1
+    captured = capsys.readouterr()
+    out = captured.out + captured.err
+    assert f"{plan}:2:12: +: not a number: :HALL-SHELF" in out
+    assert "Keyword(" not in out and "Span(" not in out

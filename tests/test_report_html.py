@@ -74,7 +74,12 @@ def test_verify_unsafe_report(tmp_path: Path, capsys) -> None:
     assert p.find("span", id="verdict")[0]["data-verdict"] == "unsafe"
     rows = {a["data-property"]: a["data-status"] for a in p.find("tr", cls="prop")}
     # The search stopped at AllClean's counterexample: NoCleanWhenClean is not proved.
-    assert rows == {"AllClean": "fails", "NoCleanWhenClean": "unknown"}
+    assert rows == {
+        "AllClean": "fails",
+        "NoCleanWhenClean": "unknown",
+        "NoRuntimeError": "unknown",
+        "NoUncaughtFailure": "unknown",
+    }
     failing = p.find("rect", cls="failing")
     assert failing and {a["data-time"] for a in failing} == {"5"}
     marked = {a["data-fluent"] for a in p.find("rect", cls="instance")}

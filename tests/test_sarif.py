@@ -41,7 +41,12 @@ def test_verify_vacuum_mutant(capsys) -> None:
     code, log = sarif(capsys, "verify", str(plan), "--env", str(VAC / "vacuum_plan.e"))
     assert code == 1
     run = log["runs"][0]
-    assert [r["id"] for r in run["tool"]["driver"]["rules"]] == ["AllClean", "NoCleanWhenClean"]
+    assert [r["id"] for r in run["tool"]["driver"]["rules"]] == [
+        "AllClean",
+        "NoCleanWhenClean",
+        "NoRuntimeError",
+        "NoUncaughtFailure",
+    ]
     assert run["invocations"][0]["exitCode"] == 1
     (result,) = run["results"]
     assert result["ruleId"] == "AllClean" and result["level"] == "error"

@@ -348,14 +348,21 @@ def sources_of(
 def _plan_statuses(result: Any) -> dict[str, str]:
     failing = {v.property for cx in result.counterexamples for v in cx.counterexample.violations}
     out = {}
-    for p in result.properties:
-        if p.name in failing:
-            out[p.name] = "fails"
+    for name in [p.name for p in result.properties] + list(getattr(result, "builtins", [])):
+        if name in failing:
+            out[name] = "fails"
         elif result.verdict.label == "safe":
-            out[p.name] = "holds"
+            out[name] = "holds"
         else:
-            out[p.name] = "unknown"
+            out[name] = "unknown"
     return out
+
+
+# What the plan verifier's built-in properties say (they have no sentence in a file).
+BUILTIN_MEANING = {
+    "NoRuntimeError": "no run-time error (type error, error, failed assert) is reachable",
+    "NoUncaughtFailure": "no CPL failure escapes the plan",
+}
 
 
 def plan_properties(result: Any) -> list[PropertyRow]:
@@ -377,6 +384,11 @@ def plan_properties(result: Any) -> list[PropertyRow]:
                 _formula_text(p),
                 first.get(name),
             )
+        )
+    for name in getattr(result, "builtins", []):
+        status = statuses.get(name, "unknown")
+        rows.append(
+            PropertyRow(name, "built-in", "", status, BUILTIN_MEANING.get(name, ""), first.get(name))
         )
     return rows
 
