@@ -387,9 +387,8 @@ def plan_properties(result: Any) -> list[PropertyRow]:
         )
     for name in getattr(result, "builtins", []):
         status = statuses.get(name, "unknown")
-        rows.append(
-            PropertyRow(name, "built-in", "", status, BUILTIN_MEANING.get(name, ""), first.get(name))
-        )
+        meaning = BUILTIN_MEANING.get(name, "")
+        rows.append(PropertyRow(name, "built-in", "", status, meaning, first.get(name)))
     return rows
 
 
