@@ -7,6 +7,10 @@ ReleasedAt (Happens is fixed by `completion Happens`) and keeps those that satis
 the sentences, evaluated directly on the parsed, un-ground syntax tree, and the
 DEC axioms DEC5-DEC11 written out here with Initiates/Terminates/Releases read
 from the effect axioms (their completion). seecer's count must be the same.
+
+An effect axiom may have a generic head (`[fluent,time] Releases(E0(),fluent,time)`,
+a variable fluent argument): it applies to every fluent, and a fluent it releases
+is not inertial there (no frame axiom may fix its value).
 """
 
 from __future__ import annotations
@@ -39,12 +43,14 @@ def domains(draw):
         kind = draw(st.sampled_from(EFFECTS if draw(st.booleans()) else EFFECTS[:2]))
         e, f = draw(st.sampled_from(ev)), draw(st.sampled_from(fl))
         cond = draw(st.none() | lit)
-        head = f"{kind}({e}(),{f}(),time)"
+        generic = draw(st.integers(0, 3)) == 0  # a variable fluent argument
+        head = f"{kind}({e}(),{'fluent' if generic else f + '()'},time)"
+        quant = "[fluent,time]" if generic else "[time]"
         if cond is None:
-            lines.append(f"[time] {head}.")
+            lines.append(f"{quant} {head}.")
         else:
             g, pos = cond
-            lines.append(f"[time] {'' if pos else '!'}HoldsAt({g}(),time) -> {head}.")
+            lines.append(f"{quant} {'' if pos else '!'}HoldsAt({g}(),time) -> {head}.")
     for _ in range(draw(st.integers(0, 3))):
         f, pos = draw(lit)
         t = draw(st.integers(0, tmax))
@@ -109,6 +115,10 @@ class Interp:
                 env = {"time": t}
                 body = f.body
                 head = body.right if isinstance(body, sx.Binary) else body
+                # A variable argument other than time (a generic head) matches any value.
+                for a, want in zip(head.args, args, strict=True):
+                    if isinstance(a, sx.Var) and a.name not in env:
+                        env[a.name] = want
                 if tuple(self.term(a, env) for a in head.args) != args:
                     continue
                 if not isinstance(body, sx.Binary) or self.formula(body.left, env):
@@ -238,3 +248,25 @@ def test_oracle_sees_inertia() -> None:
     text += "completion Happens\nrange time 0 1\nrange offset 1 1\n"
     # F0 false at 0, E0 initiates it: true at 1; nothing is released.
     assert brute_force_count(text) == seecer_count(text) == 1
+
+
+def test_a_generic_release_frees_every_fluent() -> None:
+    """`Releases(E0(),fluent,time)` with a variable fluent: after E0 at 0 both
+    fluents are released at 1, so each may take either value there (4 models); a
+    frame axiom kept for them would leave none (DEC11 against a fixed ReleasedAt)."""
+    text = "sort object\nobject O\nfluent F0()\nfluent F1()\nevent E0()\n"
+    text += "HoldsAt(F0(),0).\n!HoldsAt(F1(),0).\n[fluent,time] Releases(E0(),fluent,time).\n"
+    text += "Happens(E0(),0).\ncompletion Happens\nrange time 0 1\nrange offset 1 1\n"
+    assert brute_force_count(text) == seecer_count(text) == 4
+
+
+def test_a_conditional_generic_release() -> None:
+    """A generic release whose condition holds at 1 only: E0 at 0 releases nothing
+    (both fluents stay true at 1 by inertia), E0 at 1 releases both, so they are
+    free at 2 only: 4 models (16 if they were also free at 1)."""
+    text = "sort object\nobject O\nfluent F0()\nfluent F1()\nevent E0()\n"
+    text += "HoldsAt(F0(),0).\nHoldsAt(F1(),0).\n"
+    text += "[fluent,time] HoldsAt(F1(),time) & time = 1 -> Releases(E0(),fluent,time).\n"
+    text += "Happens(E0(),0).\nHappens(E0(),1).\ncompletion Happens\nrange time 0 2\n"
+    text += "range offset 1 1\n"
+    assert seecer_count(text) == 4
