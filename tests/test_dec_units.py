@@ -973,3 +973,27 @@ def test_normal_diff_is_minimal_like_diff_program():
         "< b",
         "< d",
     ]
+
+
+# ---------------------------------------------------------------- releases, mutex, xor
+
+
+@pytest.mark.parametrize(
+    "extra,count",
+    [
+        # F0 inertial or manually released: ReleasedAt(F0,0) free (released: F0 free at
+        # 1 too), so 2 models unreleased + 4 released; F1 free at 0 and inertial: x2.
+        ("manualrelease F0\n", 12),
+        # F0 noninertial (always released, never unreleased at the start), equal to F1.
+        ("noninertial F0\n[time] HoldsAt(F0,time) <-> HoldsAt(F1,time).\n", 2),
+        # Both inertial and unreleased at 0, no events: each free at 0 only.
+        ("", 4),
+        # xor: exactly one of them at every timepoint; mutex: at most one.
+        ("xor F0, F1\n", 2),
+        ("mutex F0, F1\n", 3),
+    ],
+    ids=["manualrelease", "noninertial", "inertial", "xor", "mutex"],
+)
+def test_start_releases_and_mutex_xor_model_counts(extra: str, count: int) -> None:
+    dom = domain_of("fluent F0\nfluent F1\n" + extra + "range time 0 1\n")
+    assert run(dom, 0, explain=False).count == count
