@@ -13,7 +13,9 @@ verifier, done wrong, changes the answer:
   Safe;
 - with `--jobs`, a task cut by a limit (paths, timeout) makes the whole search
   incomplete: Unknown, never Safe (`parallel.merge`, and the bundled Shelf Filling
-  mutant with `--jobs 2 --timeout 3`, which is really Unsafe).
+  mutant with `--jobs 2 --timeout 3`, which is really Unsafe); and a timeout far
+  off does not cut the workers (their deadline lies ahead); `--jobs 0` counts the
+  cores this process may use.
 """
 
 from __future__ import annotations
@@ -215,3 +217,42 @@ def test_shelf_filling_mod1_with_jobs_and_a_timeout_is_never_safe(capsys) -> Non
         "3",
     )
     assert (code, data["verdict"]) in ((1, "unsafe"), (3, "unknown"))
+
+
+def test_jobs_with_a_timeout_far_off_is_complete() -> None:
+    """The workers' shared deadline lies ahead of now: with a timeout no run comes
+    near, --jobs 2 gives the complete answer (Safe, all 4 paths)."""
+    from test_verify import _run
+
+    result = _run(VAC / "vacuum.lisp", VAC / "vacuum_plan.e", jobs=2, split_at=0, timeout=3600)
+    assert (result.verdict, result.paths, result.exploration.complete) == (Verdict.SAFE, 4, True)
+    assert result.reasons == []
+
+
+def test_deadline_after() -> None:
+    import time
+
+    before = time.perf_counter()
+    deadline = parallel.deadline_after(60)
+    assert deadline is not None and before + 60 <= deadline <= time.perf_counter() + 60
+    assert parallel.deadline_after(None) is None
+
+
+def test_default_jobs_follows_this_process_cpu_affinity() -> None:
+    """--jobs 0 means one worker per core this process may run on (not the machine's)."""
+    import os
+    import subprocess
+    import sys
+
+    if not hasattr(os, "sched_setaffinity"):
+        pytest.skip("no CPU affinity on this platform")
+    code = (
+        "import os\nfrom seecer.verify.parallel import default_jobs\n"
+        "os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})\nprint(default_jobs())\n"
+    )
+    env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
+    proc = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=60
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.strip() == "1"
