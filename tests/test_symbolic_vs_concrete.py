@@ -215,3 +215,32 @@ def test_the_cases_fail_somewhere_and_branch() -> None:
             assert FAILED in outcomes, name
         assert any(o is not FAILED for o in outcomes), name
         assert len({repr(o) for o in outcomes}) > 1, name
+
+
+class _NoDecisions:
+    def truth(self, value, span):
+        raise AssertionError(f"a decision on {value}: the native should have been lifted")
+
+    def choose(self, value, span):
+        raise AssertionError(f"a choice of {value}: the native should have been lifted")
+
+
+@pytest.mark.parametrize(
+    "text,arity",
+    [
+        ("(defun main (a) (/ 6 a))", 1),
+        ("(defun main (a b) (- a b))", 2),
+        ("(defun main (a b) (< (* a 2) b))", 2),
+        ("(defun main (a) (list (1+ a) a))", 1),
+    ],
+)
+def test_natives_over_symbolic_arguments_need_no_decision(text: str, arity: int) -> None:
+    """A native applied to symbolic values is lifted over their options (one
+    symbolic result), so the path does not split where the plan only computes."""
+    program = expand_program(read_text(text))
+    args = [
+        SymChoice("value", tuple((v, _input_atom(n, v)) for v in NUMS), f"input {n}")
+        for n in "AB"[:arity]
+    ]
+    result = SymbolicInterpreter(program, _NoWorld(), _NoDecisions()).run("main", args).result
+    assert isinstance(result, (SymChoice, SymBool, tuple))
