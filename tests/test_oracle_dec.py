@@ -349,3 +349,25 @@ def test_oracle_reads_chains_left_to_right() -> None:
 def test_oracle_counts_noninertial_state_under_encoding3() -> None:
     spec = Spec(["F0"], ["E0"], 1, encoding3=True, noninertial=["F0"])
     assert brute_force_count(spec) == seecer_count(render(spec)) == 4
+
+
+def test_a_generic_release_frees_every_fluent() -> None:
+    """`Releases(E0(),fluent,time)` with a variable fluent: after E0 at 0 both
+    fluents are released at 1, so each may take either value there (4 models); a
+    frame axiom kept for them would leave none (DEC11 against a fixed ReleasedAt)."""
+    text = "sort object\nobject O\nfluent F0()\nfluent F1()\nevent E0()\n"
+    text += "HoldsAt(F0(),0).\n!HoldsAt(F1(),0).\n[fluent,time] Releases(E0(),fluent,time).\n"
+    text += "Happens(E0(),0).\ncompletion Happens\nrange time 0 1\nrange offset 1 1\n"
+    assert seecer_count(text) == 4
+
+
+def test_a_conditional_generic_release() -> None:
+    """A generic release whose condition holds at 1 only: E0 at 0 releases nothing
+    (both fluents stay true at 1 by inertia), E0 at 1 releases both, so they are
+    free at 2 only: 4 models (16 if they were also free at 1)."""
+    text = "sort object\nobject O\nfluent F0()\nfluent F1()\nevent E0()\n"
+    text += "HoldsAt(F0(),0).\nHoldsAt(F1(),0).\n"
+    text += "[fluent,time] HoldsAt(F1(),time) & time = 1 -> Releases(E0(),fluent,time).\n"
+    text += "Happens(E0(),0).\nHappens(E0(),1).\ncompletion Happens\nrange time 0 2\n"
+    text += "range offset 1 1\n"
+    assert seecer_count(text) == 4
