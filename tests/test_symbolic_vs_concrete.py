@@ -228,7 +228,7 @@ class _NoDecisions:
 @pytest.mark.parametrize(
     "text,arity",
     [
-        ("(defun main (a) (/ 6 a))", 1),
+        ("(defun main (a) (/ a 2))", 1),
         ("(defun main (a b) (- a b))", 2),
         ("(defun main (a b) (< (* a 2) b))", 2),
         ("(defun main (a) (list (1+ a) a))", 1),
@@ -244,3 +244,13 @@ def test_natives_over_symbolic_arguments_need_no_decision(text: str, arity: int)
     ]
     result = SymbolicInterpreter(program, _NoWorld(), _NoDecisions()).run("main", args).result
     assert isinstance(result, (SymChoice, SymBool, tuple))
+
+
+def test_a_native_failing_on_some_options_is_decided_at_the_call() -> None:
+    """`(/ 6 a)` with 0 among a's values: the concrete interpreter raises at the
+    call, so the symbolic one asks there whether the path takes the failing option
+    (a value the plan throws away must not hide the error: issue 10)."""
+    program = expand_program(read_text("(defun main (a) (let ((x (/ 6 a))) 1))"))
+    args = [SymChoice("value", tuple((v, _input_atom("A", v)) for v in NUMS), "input A")]
+    with pytest.raises(AssertionError, match="fails"):
+        SymbolicInterpreter(program, _NoWorld(), _NoDecisions()).run("main", args)
