@@ -14,6 +14,7 @@ import sys
 import warnings
 from collections.abc import Sequence
 
+from seecer.cli_args import pipe_safe_stdout, validate
 from seecer.errors import SeecerError
 
 EXIT_OK = 0
@@ -324,15 +325,15 @@ def _main(argv: Sequence[str] | None = None) -> int:
         args = parser.parse_args(argv)
     except SystemExit as exc:
         return int(exc.code or 0)
-    with warnings.catch_warnings():
+    with warnings.catch_warnings(), pipe_safe_stdout():
         warnings.simplefilter("ignore")
         try:
+            for note in validate(args):
+                print(note, file=sys.stderr)
             return args.func(args)
         except SeecerError as exc:
             print(f"seecer: error: {exc}" if exc.span is None else str(exc), file=sys.stderr)
             return EXIT_BAD_INPUT
-        except BrokenPipeError:
-            return EXIT_OK
         except KeyboardInterrupt:
             print("seecer: interrupted", file=sys.stderr)
             return 130

@@ -16,6 +16,7 @@ from pathlib import Path
 from seecer.dec.parser import parse_text
 from seecer.dec.syntax import LoadDecl, Span, Statement
 from seecer.errors import LoadError
+from seecer.source import SourceError, read_source
 
 __all__ = ["LoadedProgram", "load_program", "FOUNDATIONS_DIR"]
 
@@ -72,9 +73,11 @@ class _Loader:
         if key in self.done:
             return
         try:
-            text = path.read_text(encoding="utf-8")
-        except (OSError, UnicodeDecodeError) as exc:
-            raise LoadError(f"cannot load '{shown}': {exc}", at) from exc
+            text = read_source(path)
+        except SourceError as exc:
+            if at is None and exc.span is not None:  # the main file: show the bad byte
+                raise LoadError(exc.message, exc.span) from None
+            raise LoadError(f"cannot load '{shown}': {exc.reason}", at) from None
         self.done.add(key)
         self.active.append(key)
         self.program.files.append(shown)
@@ -89,7 +92,11 @@ class _Loader:
         """Resolve and load the target of one `load` statement."""
         places = candidates(stmt.path, here, self.include_dirs)
         for place in places:
-            if place.is_file():
+            try:
+                found = place.is_file()
+            except OSError as exc:  # a name too long, a permission problem
+                raise LoadError(f"cannot load '{stmt.path}': {exc.strerror}", stmt.span) from None
+            if found:
                 self.load(place, str(place), stmt.span)
                 return
         tried = ", ".join(str(p) for p in places)

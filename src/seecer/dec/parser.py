@@ -51,6 +51,7 @@ from seecer.dec.syntax import (
     Var,
 )
 from seecer.errors import DecSyntaxError
+from seecer.source import SourceError, read_source
 
 __all__ = ["parse_text", "parse_file", "parse_formula", "KEYWORDS"]
 
@@ -126,9 +127,9 @@ def parse_text(text: str, path: str) -> SourceFile:
 def parse_file(path: str | Path) -> SourceFile:
     """Read and parse a file (loads are not expanded); unreadable file -> DecSyntaxError."""
     try:
-        text = Path(path).read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise DecSyntaxError(f"cannot read '{path}': {exc}", Span(str(path), 0, 0)) from exc
+        text = read_source(path)
+    except SourceError as exc:
+        raise DecSyntaxError(exc.message, exc.span or Span(str(path), 0, 0)) from None
     return parse_text(text, str(path))
 
 

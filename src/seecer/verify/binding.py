@@ -7,18 +7,21 @@ property named s); a TOML binding file overrides them where they do not fit.
 
 from __future__ import annotations
 
+import math
 import re
+import sys
 import tomllib
 from dataclasses import dataclass, field
 from fractions import Fraction
-from pathlib import Path
 from typing import Any
 
 from seecer.cpl.forms import Keyword
 from seecer.cpl.values import Pose, Vec3
 from seecer.dec import ir
 from seecer.dec.domain import Domain
+from seecer.dec.syntax import Span
 from seecer.errors import SeecerError
+from seecer.source import read_source
 
 
 def camel(name: str) -> str:
@@ -58,35 +61,189 @@ class Binding:
 
     @classmethod
     def load(cls, path: str | None) -> Binding:
+        """The binding in the TOML file `path` (None: conventions only).
+
+        The whole schema is checked here, so a wrong value is a located error
+        (`file:line:col`, or the file and key path where the line is not found)
+        and never a crash later: see `_Schema`.
+        """
         if path is None:
             return cls()
-        try:
-            data = tomllib.loads(Path(path).read_text())
-        except OSError as exc:
-            raise SeecerError(f"cannot read binding file {path}: {exc.strerror}") from None
-        except tomllib.TOMLDecodeError as exc:
+        text = read_source(path, "the binding file")
+        return _Schema(path, text).binding(_parse_toml(path, text))
+
+
+_SECTIONS = ("events", "poses", "functions", "constants")
+_TOML_POSITION = re.compile(r"^(.*) \(at line (\d+), column (\d+)\)$")
+_TOML_NESTING_FRAMES = 400
+"""Python frames the TOML parser may use: arrays or inline tables nested about 100
+deep (a binding needs 2); deeper nesting is an error instead of a RecursionError."""
+
+
+def _parse_toml(path: str, text: str) -> dict[str, Any]:
+    """`text` parsed as TOML; a syntax error or absurd nesting is a located error."""
+    depth = _frame_depth()
+    old = sys.getrecursionlimit()
+    sys.setrecursionlimit(depth + _TOML_NESTING_FRAMES)
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        m = _TOML_POSITION.match(str(exc))
+        if m is None:
             raise SeecerError(f"{path}: {exc}") from None
-        b = cls(path=path)
-        for name, spec in data.get("events", {}).items():
-            if not isinstance(spec, dict):
-                raise SeecerError(f"{path}: [events.{name}] must be a table")
+        span = Span(path, int(m.group(2)), int(m.group(3)))
+        raise SeecerError(m.group(1), span) from None
+    except RecursionError:
+        raise SeecerError(f"{path}: arrays or tables nested too deeply") from None
+    finally:
+        sys.setrecursionlimit(old)
+
+
+def _frame_depth() -> int:
+    depth, frame = 0, sys._getframe()
+    while frame is not None:
+        depth, frame = depth + 1, frame.f_back
+    return depth
+
+
+class _Schema:
+    """Checks a parsed binding against the schema of docs/binding.md and builds it.
+
+    ```
+    [events.NAME]   args = [STRING, ...]   designator = STRING
+    [poses]         NAME = [NUMBER, NUMBER, NUMBER]      (finite numbers)
+    [functions]     NAME = STRING  or  [functions.NAME] dec = STRING, scale = NUMBER
+    [constants]     NAME = STRING
+    ```
+
+    Unknown sections and keys are errors too (a misspelt `arg` would otherwise be
+    ignored silently).
+    """
+
+    def __init__(self, path: str, text: str) -> None:
+        self.path = path
+        self.lines = text.splitlines()
+
+    def binding(self, data: dict[str, Any]) -> Binding:
+        b = Binding(path=self.path)
+        self._known(data, (), _SECTIONS)
+        for name, spec in self._table(data, ("events",)).items():
+            where = ("events", name)
+            spec = self._table(data["events"], where)
+            self._known(spec, where, ("args", "designator"))
             if "args" in spec:
-                b.events[name] = [str(a) for a in spec["args"]]
+                b.events[name] = self._strings(spec["args"], (*where, "args"))
             if "designator" in spec:
-                b.event_names[_norm_key(str(spec["designator"]))] = name
-        for name, coords in data.get("poses", {}).items():
-            if not (isinstance(coords, list) and len(coords) == 3):
-                raise SeecerError(f"{path}: pose {name} must be [x, y, z]")
-            b.poses.append((name, tuple(Fraction(str(c)) for c in coords)))  # type: ignore[misc]
-        for name, spec in data.get("functions", {}).items():
+                designator = self._string(spec["designator"], (*where, "designator"))
+                b.event_names[_norm_key(designator)] = name
+        for name, coords in self._table(data, ("poses",)).items():
+            b.poses.append((name, self._pose(coords, ("poses", name))))
+        for name, spec in self._table(data, ("functions",)).items():
+            where = ("functions", name)
             if isinstance(spec, str):
                 b.functions[name.upper()] = FunctionBinding(spec)
-            else:
-                scale = Fraction(str(spec.get("scale", 1)))
-                b.functions[name.upper()] = FunctionBinding(str(spec["dec"]), scale)
-        for plan_name, const in data.get("constants", {}).items():
-            b.constants[plan_name.upper().lstrip(":")] = str(const)
+                continue
+            spec = self._table(data["functions"], where, "a DEC function name or a table")
+            self._known(spec, where, ("dec", "scale"))
+            if "dec" not in spec:
+                raise self._error(where, 'needs `dec = "F"`, the DEC function it reads')
+            dec = self._string(spec["dec"], (*where, "dec"))
+            scale = self._number(spec.get("scale", 1), (*where, "scale"))
+            b.functions[name.upper()] = FunctionBinding(dec, scale)
+        for plan_name, const in self._table(data, ("constants",)).items():
+            value = self._string(const, ("constants", plan_name))
+            b.constants[plan_name.upper().lstrip(":")] = value
         return b
+
+    # ------------------------------------------------------------ value checks
+
+    def _table(
+        self, data: dict[str, Any], where: tuple[str, ...], what: str = "a table"
+    ) -> dict[str, Any]:
+        value = data.get(where[-1], {})
+        if not isinstance(value, dict):
+            raise self._error(where, f"must be {what}, not {_kind(value)}")
+        return value
+
+    def _known(self, table: dict[str, Any], where: tuple[str, ...], keys: tuple[str, ...]) -> None:
+        for key in table:
+            if key not in keys:
+                inside = f"[{'.'.join(where)}]" if where else "a binding"
+                raise self._error(
+                    (*where, key), f"unknown key in {inside} (known: {', '.join(keys)})"
+                )
+
+    def _string(self, value: Any, where: tuple[str, ...]) -> str:
+        if not isinstance(value, str) or not value.strip():
+            raise self._error(where, f"must be a non-empty string, not {_kind(value)}")
+        return value
+
+    def _strings(self, value: Any, where: tuple[str, ...]) -> list[str]:
+        if not isinstance(value, list):
+            raise self._error(where, f"must be a list of strings, not {_kind(value)}")
+        return [self._string(v, where) for v in value]
+
+    def _number(self, value: Any, where: tuple[str, ...]) -> Fraction:
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            raise self._error(where, f"must be a number, not {_kind(value)}")
+        if not math.isfinite(value):
+            raise self._error(where, f"must be a finite number, not {value}")
+        return Fraction(str(value))
+
+    def _pose(self, value: Any, where: tuple[str, ...]) -> tuple[Fraction, Fraction, Fraction]:
+        if not (isinstance(value, list) and len(value) == 3):
+            raise self._error(where, f"a pose must be [x, y, z], not {_kind(value)}")
+        x, y, z = (self._number(c, where) for c in value)
+        return x, y, z
+
+    # ------------------------------------------------------------ positions
+
+    def _error(self, where: tuple[str, ...], message: str) -> SeecerError:
+        shown = ".".join(where)
+        span = self._locate(where)
+        if span is None:
+            return SeecerError(f"{self.path}: {shown}: {message}")
+        return SeecerError(f"{shown}: {message}", span)
+
+    def _locate(self, where: tuple[str, ...]) -> Span | None:
+        """Where the key path `where` is written: its `key =` line (the value's column)
+        or its `[table]` header; None when the text does not show it plainly."""
+        table: tuple[str, ...] = ()
+        for number, line in enumerate(self.lines, 1):
+            header = _TOML_HEADER.match(line)
+            if header:
+                table = _toml_keys(header.group(1))
+                if table == where:
+                    return Span(self.path, number, header.start(1) + 1)
+                continue
+            assign = _TOML_ASSIGN.match(line)
+            if assign and (*table, *_toml_keys(assign.group(1))) == where:
+                return Span(self.path, number, assign.end() + 1)
+        return None
+
+
+_TOML_HEADER = re.compile(r"^\s*\[\[?\s*([^\[\]]+?)\s*\]\]?\s*(?:#.*)?$")
+_TOML_ASSIGN = re.compile(r"^\s*([A-Za-z0-9_\-\"'. ]+?)\s*=\s*")
+
+
+def _toml_keys(dotted: str) -> tuple[str, ...]:
+    """`events.Going` / `"a b".c` -> its keys (quoted keys without dots only)."""
+    return tuple(part.strip().strip("\"'") for part in dotted.split("."))
+
+
+def _kind(value: Any) -> str:
+    """A value as the user wrote it, for messages."""
+    if isinstance(value, str):
+        return f"the string {value!r}"
+    if isinstance(value, bool):
+        return "a boolean"
+    if isinstance(value, list):
+        return f"a list of {len(value)}"
+    if isinstance(value, dict):
+        return "a table"
+    if isinstance(value, int | float):
+        return f"the number {value}"
+    return f"a {type(value).__name__}"
 
 
 class Mapper:

@@ -19,13 +19,14 @@ from typing import Any
 
 from seecer.cpl.errors import CplError, StepLimit
 from seecer.cpl.expand import expand_program
-from seecer.cpl.reader import read_file
+from seecer.cpl.reader import read_text
 from seecer.dec import ir
 from seecer.dec.cnf import GF, Node, mk_or
 from seecer.dec.domain import Domain, Sentence
 from seecer.dec.model import DecModel
 from seecer.dec.session import Session
 from seecer.errors import SeecerError
+from seecer.source import read_source
 from seecer.symex.engine import NOT_HANDLED, SymbolicInterpreter
 from seecer.symex.knowledge import Knowledge
 from seecer.symex.search import (
@@ -894,8 +895,9 @@ class _Oracle:
 
 
 def load_plan(path: str):
-    """Read and expand a CPL plan file (located errors on bad input)."""
-    return expand_program(read_file(path))
+    """Read and expand a CPL plan file (located errors on bad input; `read_source`
+    refuses special and huge files and locates invalid UTF-8)."""
+    return expand_program(read_text(read_source(path, "the plan"), str(path)))
 
 
 def verify_plan(

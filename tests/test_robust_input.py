@@ -1,0 +1,245 @@
+"""Regression tests for the input-robustness findings of issue 10 (fuzzing, section 6).
+
+Each test is the minimal reproducer of one finding: bad flags, unreadable or
+undecodable files, wrong binding values, deep nesting, huge numbers and huge
+groundings must all end in exit 2 with a message that names the file (and line
+and column where there is one), before anything runs; never a traceback, a
+crash in C, or memory exhaustion. Most run `seecer.cli.main` in-process; the
+broken-pipe test needs a real pipe and runs the command as a subprocess.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from seecer.cli import EXIT_BAD_INPUT, main
+
+ROOT = Path(__file__).resolve().parents[1]
+VACUUM = ROOT / "examples" / "vacuum"
+VACUUM_E = str(VACUUM / "vacuum.e")
+PLAN_E = str(VACUUM / "vacuum_plan.e")
+PLAN = str(VACUUM / "vacuum.lisp")
+MUTANT = str(VACUUM / "vacuum_mutant_no_second_clean.lisp")
+SHOP_BINDING = ROOT / "examples" / "supermarket" / "binding.toml"
+
+
+def run(capsys, *argv: str) -> tuple[int, str, str]:
+    rc = main(list(argv))
+    out, err = capsys.readouterr()
+    assert "Traceback" not in err
+    assert "internal error" not in err, err
+    return rc, out, err
+
+
+def bad(capsys, *argv: str) -> str:
+    """Run a command that must be refused with exit 2; return its stderr."""
+    rc, out, err = run(capsys, *argv)
+    assert rc == EXIT_BAD_INPUT, (rc, out, err)
+    return err.strip()
+
+
+# ---------------------------------------------------------------- flags
+
+
+VERIFY = ("verify", PLAN, "--env", PLAN_E)
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ("dec", VACUUM_E, "--solver", "nosuchsolver"),
+        ("sequence", VACUUM_E, "Left", "--solver", "nosuchsolver"),
+        (*VERIFY, "--solver", "nosuchsolver"),
+    ],
+)
+def test_unknown_solver_is_refused_in_every_command(capsys, argv):
+    err = bad(capsys, *argv)
+    assert err.startswith("seecer: error: --solver nosuchsolver: no such solver"), err
+    assert "glucose4" in err  # the names it knows
+
+
+def test_verify_refuses_lingeling_instead_of_aborting_in_c(capsys):
+    # Lingeling aborted with SIGABRT ("lglassume: assuming melted literal").
+    err = bad(capsys, *VERIFY, "--solver", "lingeling")
+    assert "cannot solve incrementally under assumptions" in err
+
+
+def test_dec_refuses_a_solver_that_cannot_enumerate(capsys):
+    err = bad(capsys, "dec", VACUUM_E, "--solver", "kissat")
+    assert "cannot take clauses after a solve" in err
+
+
+def test_sequence_timeout_needs_an_interruptible_solver(capsys):
+    err = bad(capsys, "sequence", VACUUM_E, "Left", "--solver", "cadical153", "--timeout", "5")
+    assert "cannot be interrupted" in err
+
+
+def test_a_solver_alias_is_accepted(capsys):
+    rc, out, _err = run(capsys, *VERIFY, "--solver", "g4")
+    assert rc == 0 and out.startswith("Safe")
+
+
+@pytest.mark.parametrize(
+    ("flag", "value"),
+    [
+        ("--max-steps", "-1"),
+        ("--max-paths", "-1"),
+        ("--max-depth", "-5"),
+        ("--timeout", "-1"),
+        ("--timeout", "nan"),
+        ("--timeout", "inf"),
+        ("--jobs", "-2"),
+    ],
+)
+def test_negative_limits_are_refused_before_anything_runs(capsys, flag, value):
+    # The plan does not even exist: the flag is refused before any file is read.
+    err = bad(capsys, "verify", "/nonexistent.lisp", "--env", PLAN_E, flag, value)
+    assert err.startswith(f"seecer: error: {flag} "), err
+
+
+def test_negative_models_are_refused(capsys):
+    err = bad(capsys, "dec", "/nonexistent.e", "--models", "-1")
+    assert err.startswith("seecer: error: --models -1"), err
+
+
+def test_too_many_jobs_are_capped_with_a_note(capsys):
+    rc, out, err = run(capsys, *VERIFY, "--jobs", "1000")
+    assert rc == 0 and out.startswith("Safe")
+    assert "note: --jobs 1000 capped to" in err
+
+
+def test_broken_pipe_keeps_the_verdict(tmp_path):
+    """`seecer verify ... | head` must still exit 1 on Unsafe (it exited 0)."""
+    env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "seecer.cli", "verify", MUTANT, "--env", PLAN_E, "--json"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        env=env,
+    )
+    assert proc.stdout is not None and proc.stderr is not None
+    proc.stdout.close()  # the reader is gone before the first byte is written
+    err = proc.stderr.read().decode()
+    assert proc.wait(timeout=120) == 1, err
+    assert "Traceback" not in err and "BrokenPipe" not in err
+
+
+# ---------------------------------------------------------------- source files
+
+
+def test_invalid_utf8_in_e_is_located_at_the_byte(tmp_path, capsys):
+    path = tmp_path / "latin1.e"
+    path.write_bytes(b"sort thing\n; caf\xe9 au lait\n")
+    err = bad(capsys, "dec", str(path))
+    assert err.startswith(f"{path}:2:6: invalid UTF-8 (byte 0xe9)"), err
+
+
+def test_invalid_utf8_in_a_loaded_e_names_both_places(tmp_path, capsys):
+    # A valid two-byte é first: the column counts characters, not bytes.
+    (tmp_path / "inc.e").write_bytes(b"sort thing\n; caf\xc3\xa9 \xff\n")
+    main_e = tmp_path / "main.e"
+    main_e.write_text("sort other\nload inc.e\n")
+    err = bad(capsys, "dec", str(main_e))
+    assert err.startswith(f"{main_e}:2:1: cannot load"), err
+    assert "inc.e:2:8: invalid UTF-8 (byte 0xff)" in err
+
+
+def test_invalid_utf8_in_the_plan_is_located(tmp_path, capsys):
+    plan = tmp_path / "plan.lisp"
+    plan.write_bytes(b"; caf\xe9\n(defun main () 1)\n")
+    err = bad(capsys, "verify", str(plan), "--env", PLAN_E)
+    assert err.startswith(f"{plan}:1:6: invalid UTF-8"), err
+
+
+def test_invalid_utf8_in_the_binding_is_located(tmp_path, capsys):
+    binding = tmp_path / "b.toml"
+    binding.write_bytes(b"[poses]\n# caf\xe9\n")
+    err = bad(capsys, *VERIFY, "--binding", str(binding))
+    assert err.startswith(f"{binding}:2:6: invalid UTF-8"), err
+
+
+@pytest.mark.parametrize("special", ["/dev/zero", "dir"])
+def test_a_non_regular_main_file_is_refused_unread(tmp_path, capsys, special):
+    path = str(tmp_path) if special == "dir" else special
+    err = bad(capsys, "dec", path)
+    assert "not a regular file" in err and path in err
+
+
+def test_dev_zero_as_plan_or_binding_is_refused(capsys):
+    assert "not a regular file" in bad(capsys, "verify", "/dev/zero", "--env", PLAN_E)
+    assert "not a regular file" in bad(capsys, *VERIFY, "--binding", "/dev/zero")
+
+
+def test_load_of_a_name_over_255_characters_is_located(tmp_path, capsys):
+    path = tmp_path / "long.e"
+    path.write_text("sort thing\nload " + "a" * 300 + ".e\n")
+    err = bad(capsys, "dec", str(path))
+    assert err.startswith(f"{path}:2:1: cannot load 'aaaa"), err
+    assert "File name too long" in err
+
+
+# ---------------------------------------------------------------- binding values
+
+
+@pytest.mark.parametrize(
+    ("toml", "where", "message"),
+    [
+        ('[poses]\nZp = ["a","b","c"]\n', "2:6: poses.Zp", "must be a number, not the string 'a'"),
+        ("[poses]\nZp = [inf, nan, 1]\n", "2:6: poses.Zp", "must be a finite number, not inf"),
+        ("[poses]\nZp = [1, nan, 1]\n", "2:6: poses.Zp", "must be a finite number, not nan"),
+        ("[poses]\nZp = 1979-05-27\n", "2:6: poses.Zp", "a pose must be [x, y, z], not a date"),
+        ("[poses]\nZp = [true, 1, 2]\n", "2:6: poses.Zp", "must be a number, not a boolean"),
+        ("[poses]\nZp = [1, 2]\n", "2:6: poses.Zp", "not a list of 2"),
+        (
+            '[functions.y]\ndec = "Y"\nscale = "abc"\n',
+            "3:9: functions.y.scale",
+            "must be a number, not the string 'abc'",
+        ),
+        ("events = 5\n", "1:10: events", "must be a table, not the number 5"),
+        ("constants = 5\n", "1:13: constants", "must be a table, not the number 5"),
+        ("[constants]\nDetectionPose = 3\n", "2:17: constants.DetectionPose", "non-empty string"),
+        ("[functions.y]\nscale = 0.01\n", "1:2: functions.y", 'needs `dec = "F"`'),
+        ("[events.Going]\nargs = 5\n", "2:8: events.Going.args", "must be a list of strings"),
+        (
+            '[events.Going]\nargs = "target"\n',
+            "2:8: events.Going.args",
+            "must be a list of strings, not the string 'target'",
+        ),
+        ("[events.Going]\nargs = [1]\n", "2:8: events.Going.args", "not the number 1"),
+        ('[events.Going]\narg = ["target"]\n', "2:7: events.Going.arg", "unknown key"),
+        ("[pose]\nA = [1, 2, 3]\n", "1:2: pose", "unknown key in a binding"),
+        ("events.Going.args = 7\n", "1:21: events.Going.args", "must be a list of strings"),
+        ("a = 1\na = 2\n", "2:6", "Cannot overwrite a value"),
+    ],
+)
+def test_wrong_binding_values_are_located(tmp_path, capsys, toml, where, message):
+    binding = tmp_path / "b.toml"
+    binding.write_text(toml)
+    err = bad(capsys, *VERIFY, "--binding", str(binding))
+    assert err.startswith(f"{binding}:{where}: "), err
+    assert message in err
+
+
+def test_deep_toml_arrays_are_an_error(tmp_path, capsys):
+    binding = tmp_path / "b.toml"
+    binding.write_text("x = " + "[" * 100_000 + "]" * 100_000 + "\n")
+    err = bad(capsys, *VERIFY, "--binding", str(binding))
+    assert err == f"seecer: error: {binding}: arrays or tables nested too deeply"
+
+
+def test_the_shipped_bindings_pass_the_schema():
+    from seecer.verify.binding import Binding
+
+    b = Binding.load(str(SHOP_BINDING))
+    assert b.events == {
+        "Going": ["target"],
+        "MovingTorso": ["joint-angle"],
+        "Placing": ["arm", "object", "target"],
+    }
+    assert len(b.poses) == 9 and b.functions["Y"].dec == "Y"
+    assert str(b.functions["Z"].scale) == "1/100"
