@@ -243,3 +243,75 @@ def test_the_shipped_bindings_pass_the_schema():
     }
     assert len(b.poses) == 9 and b.functions["Y"].dec == "Y"
     assert str(b.functions["Z"].scale) == "1/100"
+
+
+# ---------------------------------------------------------------- deep and huge `.e` text
+
+PRELUDE = "sort thing\nfluent F\nrange time 0 1\nrange offset 1 1\n"  # formulas on line 5
+
+
+def write_e(tmp_path: Path, body: str) -> Path:
+    path = tmp_path / "t.e"
+    path.write_text("load foundations/Root.e\nload foundations/EC.e\n" + PRELUDE + body)
+    return path  # the body starts on line 7
+
+
+@pytest.mark.parametrize(
+    ("body", "col"),
+    [
+        ("(" * 100_000 + "HoldsAt(F,0)" + ")" * 100_000 + ".\n", 201),
+        ("!" * 100_000 + "HoldsAt(F,0).\n", 201),
+        ("HoldsAt(F," + "-" * 100_000 + "1).\n", 210),
+        ("[time] " * 600 + "HoldsAt(F,time).\n", 7 * 200 + 1),
+        ("!(" * 50_000 + "HoldsAt(F,0)" + ")" * 50_000 + ".\n", 201),
+    ],
+    ids=["parentheses", "not", "minus", "quantifiers", "not-parentheses"],
+)
+def test_deep_formulas_are_refused_at_the_limit(tmp_path, capsys, body, col):
+    from seecer.dec.parser import MAX_NESTING
+
+    path = write_e(tmp_path, body)
+    err = bad(capsys, "dec", str(path))
+    assert err.startswith(f"{path}:7:{col}: formula nested more than {MAX_NESTING} deep"), err
+
+
+def test_nesting_at_the_limit_is_parsed_and_solved(tmp_path, capsys):
+    from seecer.dec.parser import MAX_NESTING, parse_formula
+    from seecer.dec.syntax import Not
+
+    # Under the default recursion limit (the API, not the CLI's big-stack thread).
+    n = MAX_NESTING
+    formula = parse_formula("!" * n + "F")
+    for _ in range(n):
+        assert isinstance(formula, Not)
+        formula = formula.operand
+    # A long flat conjunction is not nesting.
+    parse_formula(" & ".join(["F"] * 2 * MAX_NESTING))
+    # 199 negations of HoldsAt(F,0) (its parentheses are the 200th level): F is
+    # false at 0 in the only model.
+    path = write_e(tmp_path, "!" * (MAX_NESTING - 1) + "HoldsAt(F,0).\n")
+    rc, out, _err = run(capsys, "dec", str(path), "--json")
+    assert rc == 0 and '"count": 1' in out and '"F()"' not in out
+
+
+@pytest.mark.parametrize(
+    ("body", "where"),
+    [
+        ("HoldsAt(F," + "9" * 5000 + ").\n", "7:11"),
+        ("HoldsAt(F,0) & " + "9" * 4301 + " > 1.\n", "7:16"),
+        ("sort n\nrange n 0 " + "9" * 19 + "\n", "8:11"),
+        ("sort n\nrange n -" + "9" * 19 + " 1\n", "8:9"),
+    ],
+    ids=["argument", "comparison", "range-high", "range-low"],
+)
+def test_huge_integer_literals_are_located(tmp_path, capsys, body, where):
+    path = write_e(tmp_path, body)
+    err = bad(capsys, "dec", str(path))
+    assert err.startswith(f"{path}:{where}: integer literal with"), err
+    assert "(at most 18)" in err
+
+
+def test_the_largest_integer_literal_is_accepted(tmp_path, capsys):
+    path = write_e(tmp_path, "HoldsAt(F,0) & " + "9" * 18 + " > 1.\n")
+    rc, out, _err = run(capsys, "dec", str(path))
+    assert rc == 0 and "1 model" in out

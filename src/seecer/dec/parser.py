@@ -225,6 +225,7 @@ def parse_formula(
     `end` is the span reported when the text ends too early (the sentence's '.').
     """
     pos = _Offset(path, line, column)
+    _check_nesting(text, pos)
     try:
         tree = _lark().parse(text)
     except UnexpectedInput as exc:
@@ -237,6 +238,58 @@ def parse_formula(
         if isinstance(exc.orig_exc, DecSyntaxError):
             raise exc.orig_exc from None
         raise  # pragma: no cover - a bug in the transformer
+
+
+MAX_NESTING = 200
+"""The deepest formula accepted: brackets, `!`, unary `-` and quantifiers nested inside
+each other (the DEC reasoner's corpus nests at most 7). Deeper text is refused before
+lark sees it, since parsing, checking and grounding all walk the tree recursively
+(100,000 levels ran out of stack; 30,000 took seconds to parse)."""
+
+_OPENERS = {"(": ")", "[": "]", "{": "}"}
+_BINARY_START = frozenset("&|<>=+*/%,")
+
+
+def _check_nesting(text: str, pos: _Offset) -> None:
+    """Refuse a formula nested deeper than MAX_NESTING, at the first too-deep place.
+
+    The depth is that of the formula tree without chains of binary operators (a long
+    conjunction is flat text): per bracket level, the `!`/`-` since the level's last
+    binary operator and the quantifiers before the point (a quantifier's body extends
+    to the right, so `[a] P & [b] Q` nests). One pass, no recursion.
+    """
+    stack: list[tuple[int, int, int]] = []  # the enclosing levels' (base, unary, quants)
+    base = unary = quants = 0
+    line, col = 1, 0
+    prev = ""  # the last non-blank character
+    for i, ch in enumerate(text):
+        if ch == "\n":
+            line, col = line + 1, 0
+            continue
+        col += 1
+        if ch in " \t\r\f":
+            continue
+        if ch in _OPENERS:
+            stack.append((base, unary, quants))
+            base, unary, quants = base + unary + quants + 1, 0, 0
+        elif ch in ")]}":
+            if stack:
+                base, unary, quants = stack.pop()
+            if ch != ")":
+                quants += 1  # the quantifier's body follows
+        elif ch == "!" and text[i + 1 : i + 2] != "=":
+            unary += 1
+        elif ch == "-" and text[i + 1 : i + 2] != ">" and (not prev or prev in "([{!&|<>=+-*/%,"):
+            unary += 1
+        elif ch in _BINARY_START or ch == "-":
+            unary = 0
+        prev = ch
+        if base + unary + quants > MAX_NESTING:
+            raise DecSyntaxError(
+                f"formula nested more than {MAX_NESTING} deep (brackets, '!', '-' and "
+                "quantifiers inside each other)",
+                pos.span(line, col),
+            )
 
 
 @dataclass(frozen=True)
@@ -369,7 +422,8 @@ class _Build(Transformer):
         return Var(str(items[0]), self.pos.of(items[0]))
 
     def int_(self, items: list) -> Int:
-        return Int(int(items[0]), self.pos.of(items[0]))
+        span = self.pos.of(items[0])
+        return Int(_int(str(items[0]), span), span)
 
     def paren(self, items: list) -> object:
         return items[1]
@@ -552,10 +606,28 @@ def _parse_constant_decl(cur: _Line) -> ConstantDecl:
     return ConstantDecl(sort, tuple(entries), cur.start)
 
 
+MAX_INT_DIGITS = 18
+"""Integer literals have at most 18 digits (below 10**18): far beyond any time, range or
+table value (the DEC reasoner's own integers are machine integers), and sums and
+products of such literals stay printable."""
+
+
+def _int(text: str, span: Span) -> int:
+    """The value of an integer literal, refused when it has too many digits."""
+    digits = len(text.lstrip("-"))
+    if digits > MAX_INT_DIGITS:
+        raise DecSyntaxError(
+            f"integer literal with {digits} digits (at most {MAX_INT_DIGITS})", span
+        )
+    return int(text)
+
+
 def _parse_range(cur: _Line) -> RangeDecl:
     sort = cur.expect("lower", "a sort name").text
-    low = int(cur.expect("int", "an integer").text)
-    high = int(cur.expect("int", "an integer").text)
+    low_tok = cur.expect("int", "an integer")
+    low = _int(low_tok.text, low_tok.span)
+    high_tok = cur.expect("int", "an integer")
+    high = _int(high_tok.text, high_tok.span)
     cur.end()
     return RangeDecl(sort, low, high, cur.start)
 
