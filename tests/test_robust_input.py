@@ -315,3 +315,39 @@ def test_the_largest_integer_literal_is_accepted(tmp_path, capsys):
     path = write_e(tmp_path, "HoldsAt(F,0) & " + "9" * 18 + " > 1.\n")
     rc, out, _err = run(capsys, "dec", str(path))
     assert rc == 0 and "1 model" in out
+
+
+# ---------------------------------------------------------------- division by zero in plans
+
+
+@pytest.mark.parametrize("name", ["/", "MOD"])
+def test_dividing_builtins_share_the_division_by_zero_error(name):
+    from fractions import Fraction
+
+    from seecer.cpl.natives import NATIVES, NativeError
+
+    for zero in (0, Fraction(0)):
+        with pytest.raises(NativeError, match="^division by zero$"):
+            NATIVES[name](1, zero)
+
+
+def test_mod_keeps_the_divisors_sign():
+    from fractions import Fraction
+
+    from seecer.cpl.natives import NATIVES
+
+    mod = NATIVES["MOD"]
+    assert (mod(-7, 3), mod(7, -3), mod(7, 3)) == (2, -2, 1)
+    assert mod(Fraction(7, 2), 1) == Fraction(1, 2) and mod(Fraction(4, 2), 1) == 0
+
+
+def test_mod_by_zero_in_a_plan_is_the_same_run_time_error_as_division(tmp_path, capsys):
+    """`(mod 1 0)` was an internal error (ZeroDivisionError); it is `(/ 1 0)`'s error."""
+    results = []
+    for op in ("/", "mod"):
+        plan = tmp_path / f"{op.strip('/') or 'div'}.lisp"
+        plan.write_text(f"(defun main ()\n  ({op} 1 0))\n")
+        rc, _out, err = run(capsys, "verify", str(plan), "--env", PLAN_E)
+        assert f"{plan}:2:3: " in err and "division by zero" in err, err
+        results.append(rc)
+    assert results[0] == results[1] != 0

@@ -75,14 +75,26 @@ def _times(*xs: Any) -> Any:
     return _norm(out)
 
 
+def _divisor(value: Any) -> int | Fraction:
+    """A number to divide by: zero is the run-time error `division by zero`, the one
+    check every dividing builtin (`/`, `MOD`) goes through."""
+    n = _num(value)
+    if n == 0:
+        raise NativeError("division by zero")
+    return n
+
+
 def _divide(first: Any, *xs: Any) -> Any:
     nums = [Fraction(_num(first))] if xs else [Fraction(1), Fraction(_num(first))]
     out = nums[0]
     for x in [*nums[1:], *xs]:
-        if _num(x) == 0:
-            raise NativeError("division by zero")
-        out /= x
+        out /= _divisor(x)
     return _norm(out)
+
+
+def _mod(a: Any, b: Any) -> Any:
+    """MOD: the result has the divisor's sign, as Python's `%`."""
+    return _norm(_num(a) % _divisor(b))
 
 
 def _chain(test: Callable[[Any, Any], bool]) -> Callable[..., Any]:
@@ -255,7 +267,7 @@ NATIVES: dict[str, Callable[..., Any]] = {
     "ABS": lambda x: abs(_num(x)),
     "1+": lambda x: _num(x) + 1,
     "1-": lambda x: _num(x) - 1,
-    "MOD": lambda a, b: _num(a) % _num(b),
+    "MOD": _mod,
     "DESIG-PROP-VALUE": _prop_value,
     "COPY-DESIGNATOR": _copy_designator,
     "MAKE-3D-VECTOR": _vec,
