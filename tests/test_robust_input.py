@@ -351,3 +351,112 @@ def test_mod_by_zero_in_a_plan_is_the_same_run_time_error_as_division(tmp_path, 
         assert f"{plan}:2:3: " in err and "division by zero" in err, err
         results.append(rc)
     assert results[0] == results[1] != 0
+
+
+# ---------------------------------------------------------------- grounding budget
+
+
+def vacuum_with_horizon(tmp_path: Path, last: int) -> Path:
+    """vacuum.e with `range time 0 last` appended (its sentence on line 25 is
+    `[room1,room2,time] ...`, 3 x 2 x 2 bindings per timepoint)."""
+    text = (VACUUM / "vacuum.e").read_text() + f"range time 0 {last}\n"
+    path = tmp_path / "vacuum_long.e"
+    path.write_text(text)
+    return path
+
+
+def test_a_huge_time_range_is_refused_before_grounding(tmp_path, capsys):
+    path = vacuum_with_horizon(tmp_path, 100_000)
+    err = bad(capsys, "dec", str(path)).splitlines()[-1]  # after the note on properties
+    assert err == (
+        f"{path}:25:1: grounding needs ~7,000,072 instances over 100001 timepoints, "
+        "most of them (~1,200,012) for this sentence; raise --max-instances (now 2,000,000)"
+    )
+
+
+def test_a_huge_sort_under_three_variables_names_the_sentence(tmp_path, capsys):
+    constants = ", ".join(f"C{i}" for i in range(5000))
+    path = tmp_path / "big.e"
+    path.write_text(
+        "load foundations/Root.e\nload foundations/EC.e\nsort thing\nfluent F\n"
+        f"thing {constants}\npredicate P(thing, thing, thing)\n"
+        "range time 0 1\nrange offset 1 1\n"
+        "[thing1, thing2, thing3] P(thing1, thing2, thing3) -> HoldsAt(F, 0).\n"
+    )
+    err = bad(capsys, "dec", str(path))
+    # 5000^3 bindings, each grounding an antecedent and a consequent.
+    assert err == (
+        f"{path}:9:1: grounding this sentence needs ~250,000,000,000 instances; "
+        "raise --max-instances (now 2,000,000)"
+    )
+
+
+def test_too_many_fluents_blame_the_dec_axioms_at_the_time_range(tmp_path, capsys):
+    constants = ", ".join(f"C{i}" for i in range(2000))
+    path = tmp_path / "fluents.e"
+    path.write_text(
+        "load foundations/Root.e\nload foundations/EC.e\nsort thing\nfluent G(thing, thing)\n"
+        f"thing {constants}\nrange time 0 1\nrange offset 1 1\n"
+    )
+    err = bad(capsys, "dec", str(path))
+    assert err == (
+        f"{path}:6:1: grounding the DEC axioms (4,000,000 fluents x 2 timepoints) needs "
+        "~8,000,000 instances; raise --max-instances (now 2,000,000)"
+    )
+
+
+def test_max_instances_is_a_flag_of_every_grounding_command(tmp_path, capsys):
+    path = vacuum_with_horizon(tmp_path, 3)
+    assert run(capsys, "dec", str(path), "--max-instances", "1000")[0] == 0
+    assert "raise --max-instances (now 100)" in bad(
+        capsys, "dec", str(path), "--max-instances", "100"
+    )
+    # 0: no limit.
+    assert run(capsys, "dec", str(path), "--max-instances", "0")[0] == 0
+    assert "--max-instances -1" in bad(capsys, "dec", str(path), "--max-instances", "-1")
+    # The horizon of `sequence` comes from the actions: 6 actions, 7 timepoints.
+    err = bad(capsys, "sequence", VACUUM_E, *["Left"] * 6, "--max-instances", "200")
+    assert err.startswith(f"{VACUUM_E}:25:1: grounding needs ~492 instances over 7 timepoints")
+    assert run(capsys, "sequence", VACUUM_E, *["Left"] * 6, "--max-instances", "500")[0] == 1
+
+
+def test_max_instances_bounds_the_growing_horizon_of_verify(capsys):
+    # The plan's 6 actions need 7 timepoints: 583 estimated instances.
+    assert run(capsys, *VERIFY, "--max-instances", "583")[0] == 0
+    err = bad(capsys, *VERIFY, "--max-instances", "582")
+    assert "grounding needs ~583 instances over 7 timepoints" in err
+
+
+def test_the_budget_estimate_is_a_polynomial_in_the_horizon():
+    from seecer.dec.budget import GroundingBudget, _at
+    from seecer.dec.reasoner import load_domain
+
+    budget = GroundingBudget(load_domain(PLAN_E))
+    values = [_at(budget.total, t) for t in range(1, 8)]
+    assert values == [85, 168, 251, 334, 417, 500, 583]  # 83 per timepoint, 2 fixed
+
+
+def test_every_shipped_and_corpus_example_is_well_under_the_default():
+    """The default must never refuse a real model: every `.e` in examples/ and in the
+    DEC reasoner's corpus needs under a fifth of it at its own horizon."""
+    from conftest import SHARED
+
+    from seecer.dec.budget import DEFAULT_MAX_INSTANCES, GroundingBudget, _at
+    from seecer.dec.reasoner import load_domain
+    from seecer.errors import SeecerError
+
+    files = sorted((ROOT / "examples").rglob("*.e"))
+    if SHARED.is_dir():
+        files += sorted((SHARED / "examples").rglob("*.e"))
+    worst, checked = (0, ""), 0
+    for path in files:
+        try:
+            dom = load_domain(str(path), [str(SHARED)])
+            tmin, tmax = dom.time_range()
+        except SeecerError:
+            continue  # fragments meant to be loaded by others, files without a horizon
+        need = _at(GroundingBudget(dom).total, tmax - tmin + 1)
+        worst = max(worst, (need, str(path)))
+        checked += 1
+    assert checked >= 20
+    assert worst[0] * 5 < DEFAULT_MAX_INSTANCES, worst

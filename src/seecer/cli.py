@@ -14,7 +14,8 @@ import sys
 import warnings
 from collections.abc import Sequence
 
-from seecer.cli_args import pipe_safe_stdout, validate
+from seecer.cli_args import add_max_instances, grounding_limit, pipe_safe_stdout, validate
+from seecer.dec.budget import limited
 from seecer.errors import SeecerError
 
 EXIT_OK = 0
@@ -208,6 +209,7 @@ def build_parser() -> argparse.ArgumentParser:
     dec.add_argument(
         "--solver", default="cadical153", help="PySAT solver name (default: cadical153)"
     )
+    add_max_instances(dec)
     dec.set_defaults(func=_dec)
 
     seq = sub.add_parser(
@@ -247,6 +249,7 @@ def build_parser() -> argparse.ArgumentParser:
         default="glucose4",
         help="PySAT solver name (default: glucose4; CaDiCaL cannot be interrupted by --timeout)",
     )
+    add_max_instances(seq)
     seq.set_defaults(func=_sequence)
     ver = sub.add_parser(
         "verify",
@@ -292,6 +295,7 @@ def build_parser() -> argparse.ArgumentParser:
         action="store_true",
         help="split the path at every symbolic branch and perform (slower; for comparison)",
     )
+    add_max_instances(ver)
     ver.set_defaults(func=_verify)
     return parser
 
@@ -330,7 +334,8 @@ def _main(argv: Sequence[str] | None = None) -> int:
         try:
             for note in validate(args):
                 print(note, file=sys.stderr)
-            return args.func(args)
+            with limited(grounding_limit(args)):
+                return args.func(args)
         except SeecerError as exc:
             print(f"seecer: error: {exc}" if exc.span is None else str(exc), file=sys.stderr)
             return EXIT_BAD_INPUT

@@ -117,6 +117,25 @@ def cap_jobs(jobs: int) -> tuple[int, str | None]:
     return jobs, None
 
 
+def add_max_instances(parser: argparse.ArgumentParser) -> None:
+    """The `--max-instances N` flag of the commands that ground (see dec/budget.py)."""
+    from seecer.dec.budget import DEFAULT_MAX_INSTANCES
+
+    parser.add_argument(
+        "--max-instances",
+        type=int,
+        default=DEFAULT_MAX_INSTANCES,
+        metavar="N",
+        help="refuse (exit 2) a grounding estimated to need more than N instances, "
+        f"before it starts (default: {DEFAULT_MAX_INSTANCES:,}; 0: no limit)",
+    )
+
+
+def grounding_limit(args: argparse.Namespace) -> int | None:
+    """The grounding bound for a run (None: the command has none, or `0` was given)."""
+    return getattr(args, "max_instances", None) or None
+
+
 # What each command asks of its solver; `--timeout` adds `interrupt` where the
 # command interrupts the solver (`sequence`; `verify` checks the deadline between
 # solver calls). A command not listed here gets its solver name checked only.

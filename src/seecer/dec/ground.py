@@ -19,6 +19,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 from seecer.dec import ir
+from seecer.dec.budget import GroundingBudget, current_limit
 from seecer.dec.cnf import GF, mk_and, mk_or, neg
 from seecer.dec.domain import Domain
 from seecer.dec.instantiate import Out, Part, Planner, QuantLoop
@@ -121,6 +122,16 @@ class Grounder:
         # part of it was dropped because it lay past the current horizon.
         self.max_time = -1
         self.truncated = False
+        self._budget: GroundingBudget | None = None
+        self._check_budget()
+
+    def _check_budget(self) -> None:
+        """Refuse (located error) a grounding the `--max-instances` bound cannot afford."""
+        if current_limit() is None:
+            return
+        if self._budget is None:
+            self._budget = GroundingBudget(self.dom)
+        self._budget.check(self.tmin, self.tmax)
 
     # ------------------------------------------------------------ definitions
 
@@ -370,6 +381,7 @@ class Grounder:
     def set_horizon(self, tmax: int) -> None:
         """Move the last timepoint (the domain's `time` range follows)."""
         self.tmax = tmax
+        self._check_budget()
         self.dom.set_range("time", self.tmin, tmax)
 
     def _needs_check(self, a: ir.Term, sort: str) -> bool:
