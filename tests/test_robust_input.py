@@ -215,6 +215,8 @@ def test_load_of_a_name_over_255_characters_is_located(tmp_path, capsys):
         ("[pose]\nA = [1, 2, 3]\n", "1:2: pose", "unknown key in a binding"),
         ("events.Going.args = 7\n", "1:21: events.Going.args", "must be a list of strings"),
         ("a = 1\na = 2\n", "2:6", "Cannot overwrite a value"),
+        ("[poses]\nA = [1, 2\n", "3:1", "Unclosed array"),
+        ("[poses]\nA = [1, 2, 3]\nB = ", "3:5", "Invalid value"),
     ],
 )
 def test_wrong_binding_values_are_located(tmp_path, capsys, toml, where, message):

@@ -88,11 +88,15 @@ def _parse_toml(path: str, text: str) -> dict[str, Any]:
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
-        m = _TOML_POSITION.match(str(exc))
-        if m is None:
-            raise SeecerError(f"{path}: {exc}") from None
-        span = Span(path, int(m.group(2)), int(m.group(3)))
-        raise SeecerError(m.group(1), span) from None
+        message = str(exc)
+        m = _TOML_POSITION.match(message)
+        if m is not None:
+            raise SeecerError(m.group(1), Span(path, int(m.group(2)), int(m.group(3)))) from None
+        if message.endswith(" (at end of document)"):  # after the last character
+            lines = text.split("\n")
+            end = Span(path, len(lines), len(lines[-1]) + 1)
+            raise SeecerError(message.removesuffix(" (at end of document)"), end) from None
+        raise SeecerError(f"{path}: {message}") from None
     except RecursionError:
         raise SeecerError(f"{path}: arrays or tables nested too deeply") from None
     finally:
