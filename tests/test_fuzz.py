@@ -14,9 +14,9 @@ seecer already, so a run costs its own work instead of an interpreter start-up
 (about 1 s here under load), and a few hundred runs fit in CI. A few runs also go
 through a real `python -m seecer.cli` subprocess, to cover the entry point itself.
 
-Plans are not mutated with deep nesting or huge floats: those crash or hang the Lisp
-reader (`cpl/reader.py`, rewritten for issue 13); the known cases are the xfail tests
-at the end.
+Plans are not mutated with deep nesting, integers over 4,300 digits or huge floats:
+those crash or hang the Lisp reader (`cpl/reader.py`, rewritten for issue 13); the
+known cases are the xfail tests at the end.
 """
 
 from __future__ import annotations
@@ -214,7 +214,7 @@ def nest(draw: Draw, data: bytearray, donor: bytes, plan: bool) -> bytearray:
 
 
 def big_number(draw: Draw, data: bytearray, donor: bytes, plan: bool) -> bytearray:
-    number = draw(st.sampled_from(NUMBERS[:3] if plan else NUMBERS))
+    number = draw(st.sampled_from(NUMBERS[:1] if plan else NUMBERS))
     i = _pos(draw, data)
     data[i:i] = number  # type: ignore[index]
     return data
@@ -390,3 +390,10 @@ def test_reader_huge_exponent_is_a_located_error(tmp_path: Path) -> None:
     path = write(tmp_path, "float.lisp", b"(defun main () 1e999999999)\n")
     code, err = run_forked(["verify", str(path), "--env", str(PLAN_ENV)], wall=5)
     assert code == 2 and str(path) in err, (code, err)
+
+
+@pytest.mark.xfail(strict=False, reason=READER_ISSUE + ": a 5,000-digit integer is a ValueError")
+def test_reader_huge_integer_is_a_located_error(tmp_path: Path) -> None:
+    path = write(tmp_path, "int.lisp", b"(defun main () " + b"9" * 5000 + b")\n")
+    code, err = run_forked(["verify", str(path), "--env", str(PLAN_ENV)], wall=10)
+    assert code == 2 and str(path) in err and "internal error" not in err, (code, err)

@@ -213,6 +213,7 @@ def test_load_of_a_name_over_255_characters_is_located(tmp_path, capsys):
         ("[events.Going]\nargs = [1]\n", "2:8: events.Going.args", "not the number 1"),
         ('[events.Going]\narg = ["target"]\n', "2:7: events.Going.arg", "unknown key"),
         ("[pose]\nA = [1, 2, 3]\n", "1:2: pose", "unknown key in a binding"),
+        ('[evnts.Going]\nargs = ["target"]\n', "1:2: evnts", "unknown key in a binding"),
         ("events.Going.args = 7\n", "1:21: events.Going.args", "must be a list of strings"),
         ("a = 1\na = 2\n", "2:6", "Cannot overwrite a value"),
         ("[poses]\nA = [1, 2\n", "3:1", "Unclosed array"),

@@ -217,7 +217,7 @@ class _Schema:
             header = _TOML_HEADER.match(line)
             if header:
                 table = _toml_keys(header.group(1))
-                if table == where:
+                if table[: len(where)] == where:  # `[a.b]` also shows the key `a`
                     return Span(self.path, number, header.start(1) + 1)
                 continue
             assign = _TOML_ASSIGN.match(line)
