@@ -324,7 +324,7 @@ def test_fuzz_verify_binding(data: bytes) -> None:
 
 
 def _check_argv() -> Callable[[Path], list[str]] | None:
-    """How to call `seecer check` on a file, if this seecer has the command."""
+    """How to call `seecer check PLAN...` (issue 13) on a plan, if this seecer has it."""
     code, _err = run_forked(["check", "--help"])
     if code != 0:
         return None
@@ -342,11 +342,10 @@ def check_command() -> Callable[[Path], list[str]]:
 @settings(FUZZ, max_examples=EXAMPLES // 2)
 @given(data=st.data())
 def test_fuzz_check(check_command, data) -> None:
-    which = data.draw(st.sampled_from((("mutant.e", ENV_TEXT), ("mutant.lisp", PLAN_TEXT))))
-    name, seed = which
-    mutated = data.draw(mutation(seed, PLAN_ENV_TEXT, plan=name.endswith(".lisp")))
+    seed = data.draw(st.sampled_from(PLANS)).read_bytes()
+    mutated = data.draw(mutation(seed, PLAN_ENV_TEXT, plan=True))
     with tempfile.TemporaryDirectory() as tmp:
-        path = write(Path(tmp), name, mutated)
+        path = write(Path(tmp), "mutant.lisp", mutated)
         check_run(check_command(path), path)
 
 
