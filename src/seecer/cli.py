@@ -20,6 +20,8 @@ import warnings
 from collections.abc import Sequence
 
 from seecer import stopping
+from seecer.cli_args import add_max_instances, grounding_limit, pipe_safe_stdout, validate
+from seecer.dec.budget import limited
 from seecer.errors import SeecerError
 
 EXIT_OK = 0
@@ -318,6 +320,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--solver", default="cadical153", help="PySAT solver name (default: cadical153)"
     )
     _add_html(dec)
+    add_max_instances(dec)
     dec.set_defaults(func=_dec)
 
     seq = sub.add_parser(
@@ -365,6 +368,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="PySAT solver name (default: glucose4; CaDiCaL cannot be interrupted by --timeout)",
     )
     _add_html(seq)
+    add_max_instances(seq)
     seq.set_defaults(func=_sequence)
     ver = sub.add_parser(
         "verify",
@@ -441,6 +445,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="split the path at every symbolic branch and perform (slower; for comparison)",
     )
     _add_html(ver)
+    add_max_instances(ver)
     ver.set_defaults(func=_verify)
     chk = sub.add_parser(
         "check",
@@ -600,10 +605,13 @@ def _main(argv: Sequence[str] | None = None) -> int:
     elif getattr(args, "format", None) == "sarif" and args.json:
         print("seecer: error: --json and --format sarif: choose one", file=sys.stderr)
         return EXIT_BAD_INPUT
-    with warnings.catch_warnings():
+    with warnings.catch_warnings(), pipe_safe_stdout():
         warnings.simplefilter("ignore")
         try:
-            return args.func(args)
+            for note in validate(args):
+                print(note, file=sys.stderr)
+            with limited(grounding_limit(args)):
+                return args.func(args)
         except SeecerError as exc:
             print(f"seecer: error: {exc}" if exc.span is None else str(exc), file=sys.stderr)
             if getattr(args, "json", False) and not getattr(args, "json_done", False):
@@ -611,8 +619,6 @@ def _main(argv: Sequence[str] | None = None) -> int:
 
                 print(json.dumps(error_json(exc), indent=2))
             return EXIT_BAD_INPUT
-        except BrokenPipeError:
-            return EXIT_OK
         except KeyboardInterrupt:
             print("seecer: interrupted", file=sys.stderr)
             return 130
