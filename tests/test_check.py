@@ -163,7 +163,7 @@ def test_asdf_system_reads_components_in_dependency_order(tmp_path, capsys) -> N
 @pytest.mark.parametrize(
     ("data", "where", "message"),
     [
-        ("(defun f ()\n  ;; caf\u00e9\n  1)\n".encode("latin-1"), ":2:9:", "not valid UTF-8"),
+        ("(defun f ()\n  ;; caf\u00e9\n  1)\n".encode("latin-1"), ":2:9:", "invalid UTF-8"),
         (b"(" * 100_000, ":1:1001:", "nested deeper than 1000"),
         (b"(progn " * 100_000, ":1:7001:", "nested deeper than 1000"),
         (b"(defun main () 1e999999999)", ":1:16:", "out of range"),

@@ -196,7 +196,7 @@ def test_backslash_escapes_in_symbols() -> None:
 def test_invalid_utf8_is_located_at_the_first_bad_byte(tmp_path) -> None:
     path = tmp_path / "latin1.lisp"
     path.write_bytes("(defun f ()\n  ;; caf\u00e9 \u00e9\n  1)\n".encode("latin-1"))
-    with pytest.raises(CplError, match="not valid UTF-8") as info:
+    with pytest.raises(CplError, match="invalid UTF-8") as info:
         read_file(path)
     assert info.value.span == Span(str(path), 2, 9)
 

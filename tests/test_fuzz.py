@@ -16,7 +16,7 @@ through a real `python -m seecer.cli` subprocess, to cover the entry point itsel
 
 Plans are not mutated with deep nesting, integers over 4,300 digits or huge floats:
 those crash or hang the Lisp reader (`cpl/reader.py`, rewritten for issue 13); the
-known cases are the xfail tests at the end.
+reader's limits (deep nesting, huge numbers) are also pinned by the tests at the end.
 """
 
 from __future__ import annotations
@@ -95,7 +95,8 @@ def _child(argv: list[str], out: int, err: int) -> None:
 
 
 def run_forked(argv: list[str], wall: float = WALL_SECONDS) -> tuple[int | str, str]:
-    """Run `seecer ARGV` in a forked child with limits: (exit code or what killed it, stderr)."""
+    """Run `seecer ARGV` in a forked child with limits: (exit code or what killed it,
+    stderr then stdout: `check` lists its problems on stdout)."""
     with tempfile.TemporaryFile() as out, tempfile.TemporaryFile() as err:
         pid = os.fork()
         if pid == 0:
@@ -109,10 +110,10 @@ def run_forked(argv: list[str], wall: float = WALL_SECONDS) -> tuple[int | str, 
             elif time.monotonic() > deadline:
                 os.kill(pid, signal.SIGKILL)
                 os.waitpid(pid, 0)
-                return "hang", _read(err)
+                return "hang", _read(err) + _read(out)
             else:
                 time.sleep(0.005)
-        text = _read(err)
+        text = _read(err) + _read(out)
     if os.WIFSIGNALED(status):
         return signal.Signals(os.WTERMSIG(status)).name, text
     return os.WEXITSTATUS(status), text
@@ -139,8 +140,8 @@ def run_subprocess(argv: list[str]) -> tuple[int | str, str]:
     except subprocess.TimeoutExpired as exc:
         return "hang", str(exc.stderr or "")
     if proc.returncode < 0:
-        return signal.Signals(-proc.returncode).name, proc.stderr
-    return proc.returncode, proc.stderr
+        return signal.Signals(-proc.returncode).name, proc.stderr + proc.stdout
+    return proc.returncode, proc.stderr + proc.stdout
 
 
 def _read(f) -> str:
@@ -232,8 +233,7 @@ def replace_number(draw: Draw, data: bytearray, donor: bytes, plan: bool) -> byt
 
 
 ALL_OPS = (flip, delete, duplicate, splice_lines, nest, big_number, replace_number)
-# The Lisp reader's known failures (issue 13) are not fuzzed here; see the xfail tests.
-PLAN_OPS = (flip, delete, duplicate, splice_lines, big_number, replace_number)
+PLAN_OPS = ALL_OPS  # the Lisp reader's limits are also pinned by the tests at the end
 
 
 @st.composite
@@ -371,12 +371,8 @@ def test_fuzzed_inputs_through_the_real_entry_point(tmp_path: Path) -> None:
         assert "Traceback" not in err and str(path) in err, err
 
 
-# ---------------------------------------------------------------- known reader failures
+# ---------------------------------------------------------------- the reader's limits
 
-READER_ISSUE = "Lisp reader (cpl/reader.py) robustness belongs to issue 13"
-
-
-@pytest.mark.xfail(strict=False, reason=READER_ISSUE + ": 100,000 nested '(' overflow")
 @pytest.mark.parametrize("opener", [b"(", b"(progn "])
 def test_reader_deep_nesting_is_a_located_error(tmp_path: Path, opener: bytes) -> None:
     path = write(tmp_path, "deep.lisp", b"(defun main () " + opener * 100_000 + b"1)\n")
@@ -384,14 +380,12 @@ def test_reader_deep_nesting_is_a_located_error(tmp_path: Path, opener: bytes) -
     assert code == 2 and str(path) in err and "Traceback" not in err, (code, err)
 
 
-@pytest.mark.xfail(strict=False, reason=READER_ISSUE + ": 1e999999999 hangs the reader")
 def test_reader_huge_exponent_is_a_located_error(tmp_path: Path) -> None:
     path = write(tmp_path, "float.lisp", b"(defun main () 1e999999999)\n")
     code, err = run_forked(["verify", str(path), "--env", str(PLAN_ENV)], wall=5)
     assert code == 2 and str(path) in err, (code, err)
 
 
-@pytest.mark.xfail(strict=False, reason=READER_ISSUE + ": a 5,000-digit integer is a ValueError")
 def test_reader_huge_integer_is_a_located_error(tmp_path: Path) -> None:
     path = write(tmp_path, "int.lisp", b"(defun main () " + b"9" * 5000 + b")\n")
     code, err = run_forked(["verify", str(path), "--env", str(PLAN_ENV)], wall=10)

@@ -242,8 +242,10 @@ def test_the_shipped_bindings_pass_the_schema():
     assert b.events == {
         "Going": ["target"],
         "MovingTorso": ["joint-angle"],
+        "PickingUp": ["arm", "object"],
         "Placing": ["arm", "object", "target"],
     }
+    assert b.ignored == {"PickingUp": ["grasp"]}
     assert len(b.poses) == 9 and b.functions["Y"].dec == "Y"
     assert str(b.functions["Z"].scale) == "1/100"
 
@@ -350,10 +352,11 @@ def test_mod_by_zero_in_a_plan_is_the_same_run_time_error_as_division(tmp_path, 
     for op in ("/", "mod"):
         plan = tmp_path / f"{op.strip('/') or 'div'}.lisp"
         plan.write_text(f"(defun main ()\n  ({op} 1 0))\n")
-        rc, _out, err = run(capsys, "verify", str(plan), "--env", PLAN_E)
-        assert f"{plan}:2:3: " in err and "division by zero" in err, err
+        rc, out, err = run(capsys, "verify", str(plan), "--env", PLAN_E)
+        # a reachable run-time error: NoRuntimeError's counterexample names it
+        assert f"{plan}:2:3: " in out and "division by zero" in out, out + err
         results.append(rc)
-    assert results[0] == results[1] != 0
+    assert results[0] == results[1] == 1
 
 
 # ---------------------------------------------------------------- grounding budget

@@ -38,6 +38,7 @@ from seecer.cpl.forms import (
     Symbol,
 )
 from seecer.dec.syntax import Span
+from seecer.source import SourceError, read_source
 
 #: The features of SBCL on Linux (x86-64), as `*features*` holds them (without the colon).
 DEFAULT_FEATURES: frozenset[str] = frozenset(
@@ -89,22 +90,13 @@ def read_file(path: str | Path, features: Iterable[str] | None = None) -> list[F
 
 
 def decode_file(path: str | Path) -> str:
-    """The text of a UTF-8 file; a bad byte is a located error at its line and column."""
+    """The text of a UTF-8 plan file (`seecer.source.read_source`: special and huge
+    files refused unread, a bad byte located at its line and column), with its
+    problems as located `CplError`s like every other problem of a plan."""
     try:
-        data = Path(path).read_bytes()
-    except OSError as exc:
-        raise CplError(f"cannot read {path}: {exc.strerror or exc}") from exc
-    try:
-        return data.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        before = data[: exc.start]
-        line = before.count(b"\n") + 1
-        line_start = before.rfind(b"\n") + 1
-        col = len(before[line_start:].decode("utf-8", errors="replace")) + 1
-        byte = data[exc.start]
-        raise CplError(
-            f"the file is not valid UTF-8 (byte 0x{byte:02x})", Span(str(path), line, col)
-        ) from None
+        return read_source(path, "the plan")
+    except SourceError as exc:
+        raise CplError(exc.message, exc.span) from None
 
 
 def features_with(add: Iterable[str] = (), remove: Iterable[str] = ()) -> frozenset[str]:
@@ -173,6 +165,8 @@ class _Reader:
                     self.advance()
             elif c == "#" and self.peek(1) == "|":
                 self.skip_block_comment()
+            elif c < " " or c == "\x7f":  # a control character outside strings and comments
+                raise CplError(f"invalid character U+{ord(c):04X} in the plan text", self.span())
             else:
                 return
 
