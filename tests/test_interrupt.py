@@ -181,7 +181,8 @@ def test_ctrl_c_on_sequence(files: Path) -> None:
     """A long sequence (grounding 2,000 timepoints): the run has no safe point
     there, so it exits 130 once the grace period is over."""
     actions = ["Going(DetectionPose)", "Going(TablePose)"] * 1000
-    proc = seecer("sequence", str(SUPER / "shopping.e"), *actions)
+    # (about 7.8 million instances of one sentence: over the default --max-instances)
+    proc = seecer("sequence", str(SUPER / "shopping.e"), *actions, "--max-instances", "0")
     code, out, err = interrupt(proc, True, after=2.0)
     assert code == 130, (out, err)
     assert "Traceback" not in out + err

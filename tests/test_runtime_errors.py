@@ -188,7 +188,15 @@ def test_only_names_builtins(capsys, tmp_path: Path) -> None:
     assert [p["name"] for p in data["properties"]] == ["Fine"]
     code, data = verify(capsys, plan, env, "--only", "NoUncaughtFailure")
     assert (code, data["verdict"]) == (1, "unsafe")
-    assert data["properties"] == [{"name": "NoUncaughtFailure", "kind": "built-in"}]
+    assert data["properties"] == [
+        {
+            "name": "NoUncaughtFailure",
+            "kind": "built-in",
+            "location": "",
+            "status": "fails",
+            "counterexample": 0,
+        }
+    ]
     code, data = verify(capsys, plan, env, "--only", "NoRuntimeError")
     assert (code, data["verdict"]) == (0, "safe")
 
