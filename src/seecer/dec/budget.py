@@ -198,15 +198,9 @@ class GroundingBudget:
         whose variable-free parts include `v = t` for an outer `v` is reached for one
         value of v only (the grounder evaluates such parts first and stops).
         """
-        from seecer.dec.ground import _conjuncts, _disjuncts
+        from seecer.dec.ground import quant_pieces
 
-        universal = (f.kind == "forall") == pol
-        variables = list(f.variables)
-        body = f.body
-        while isinstance(body, ir.FQuant) and ((body.kind == "forall") == pol) == universal:
-            variables.extend(body.variables)
-            body = body.body
-        pieces = _disjuncts(body, pol) if universal else _conjuncts(body, pol)
+        universal, variables, pieces = quant_pieces(f, pol)
         names = {name for name, _ in variables}
         unbound = set(names)
         solved = True

@@ -525,14 +525,7 @@ class Grounder:
         return self._quant_loop(f, pol).run
 
     def _quant_loop(self, f: ir.FQuant, pol: bool, first: str | None = None) -> QuantLoop:
-        universal = (f.kind == "forall") == pol
-        variables = list(f.variables)
-        body = f.body
-        # Merge directly nested quantifiers of the same mode.
-        while isinstance(body, ir.FQuant) and ((body.kind == "forall") == pol) == universal:
-            variables.extend(body.variables)
-            body = body.body
-        pieces = _disjuncts(body, pol) if universal else _conjuncts(body, pol)
+        universal, variables, pieces = quant_pieces(f, pol)
         qnames = {n for n, _ in variables}
         parts = [
             Part(self.compile(g, p), ir.free_vars(g) & qnames, _cost_class(g, self), g, p)
@@ -664,6 +657,24 @@ _COMPARE = {
     ">": lambda a, b: a > b,
     ">=": lambda a, b: a >= b,
 }
+
+
+def quant_pieces(
+    f: ir.FQuant, pol: bool
+) -> tuple[bool, list[tuple[str, str]], list[tuple[ir.Formula, bool]]]:
+    """A quantifier as one loop: whether it enumerates universally (at polarity
+    `pol`), its variables (directly nested quantifiers of the same mode merged in),
+    and the pieces of its body (disjuncts of a universal loop, conjuncts of an
+    existential one) with their polarities. The grounder and the grounding budget
+    both plan loops from this."""
+    universal = (f.kind == "forall") == pol
+    variables = list(f.variables)
+    body = f.body
+    while isinstance(body, ir.FQuant) and ((body.kind == "forall") == pol) == universal:
+        variables.extend(body.variables)
+        body = body.body
+    pieces = _disjuncts(body, pol) if universal else _conjuncts(body, pol)
+    return universal, variables, pieces
 
 
 def _conjuncts(f: ir.Formula, pol: bool) -> list[tuple[ir.Formula, bool]]:

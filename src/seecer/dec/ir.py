@@ -242,3 +242,19 @@ def format_value(v: Value) -> str:
 def format_atom(pred: str, args: tuple) -> str:
     """Render a ground atom: `HoldsAt(Awake(James), 1)`."""
     return f"{pred}({', '.join(format_value(a) for a in args)})"
+
+
+def time_offset(term: Term, tvar: str) -> int | None:
+    """c when `term` is `tvar + c` (or `tvar - c`, or `tvar` itself), else None."""
+    if isinstance(term, TVar):
+        return 0 if term.name == tvar else None
+    if (
+        isinstance(term, TArith)
+        and term.op in ("+", "-")
+        and isinstance(term.left, TVar)
+        and term.left.name == tvar
+        and isinstance(term.right, TConst)
+        and isinstance(term.right.value, int)
+    ):
+        return term.right.value if term.op == "+" else -term.right.value
+    return None

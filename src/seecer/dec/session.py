@@ -58,27 +58,13 @@ def _time_window(f: ir.Formula, dom: Domain) -> tuple[str, int, int] | None:
     (name,) = tvars
     offsets: list[int] = []
 
-    def offset(t: ir.Term) -> int | None:
-        if isinstance(t, ir.TVar) and t.name == name:
-            return 0
-        if (
-            isinstance(t, ir.TArith)
-            and t.op in ("+", "-")
-            and isinstance(t.left, ir.TVar)
-            and t.left.name == name
-            and isinstance(t.right, ir.TConst)
-            and isinstance(t.right.value, int)
-        ):
-            return t.right.value if t.op == "+" else -t.right.value
-        return None
-
     def walk(g: ir.Formula) -> bool:
         if isinstance(g, ir.FAtom):
             sorts = dom.symbols[g.pred].arg_sorts
             for a, sort in zip(g.args, sorts, strict=True):
                 if sort != "time":
                     continue
-                off = offset(a)
+                off = ir.time_offset(a, name)
                 if off is None:
                     return False
                 offsets.append(off + (1 if g.pred == "Happens" else 0))

@@ -135,7 +135,7 @@ def _sliced(f: ir.Formula) -> _Piece | None:
     tvar = times[0]
     window = 0
     for term in ir.terms_of(body):
-        offset = _offset(term, tvar)
+        offset = ir.time_offset(term, tvar)
         if offset is None:
             if _is_time(term):
                 return None  # a time constant, another time variable, End, ...
@@ -147,22 +147,6 @@ def _sliced(f: ir.Formula) -> _Piece | None:
     rest = tuple((n, s) for n, s in variables if n != tvar)
     formula = ir.FQuant("forall", rest, body) if rest else body
     return _Piece(formula, tvar, window)
-
-
-def _offset(term: ir.Term, tvar: str) -> int | None:
-    """c when the term is `tvar + c` (or `tvar - c`, or `tvar`), else None."""
-    if isinstance(term, ir.TVar):
-        return 0 if term.name == tvar else None
-    if (
-        isinstance(term, ir.TArith)
-        and term.op in ("+", "-")
-        and isinstance(term.left, ir.TVar)
-        and term.left.name == tvar
-        and isinstance(term.right, ir.TConst)
-        and isinstance(term.right.value, int)
-    ):
-        return term.right.value if term.op == "+" else -term.right.value
-    return None
 
 
 def _is_time(term: ir.Term) -> bool:
