@@ -102,6 +102,10 @@ class Limits:
     max_paths: int = 10_000
     timeout: float | None = None
     cancelled: Callable[[], bool] | None = None  # polled before every run
+    # Polled after every run that leaves work in the subtree: True ends the
+    # exploration and leaves that work as tasks (`Exploration.tasks`), one per
+    # untried sibling, in depth-first order (dynamic splitting on a cluster).
+    hand_back: Callable[[], bool] | None = None
 
 
 @dataclass
@@ -185,7 +189,22 @@ def explore(
         nxt = _backtrack(decider.taken, floor)
         if nxt is None:
             return out
+        if limits.hand_back is not None and limits.hand_back():
+            out.tasks.extend((len(out.records), p) for p in untried(decider.taken, floor))
+            return out
         prefix = nxt
+
+
+def untried(taken: list[Decision], floor: int = 0) -> list[list[int]]:
+    """The roots of the subtrees a depth-first search has left after a run with
+    decisions `taken` (at or below `floor`), in the order it would explore them:
+    the untried options of the deepest decision first, each as a prefix."""
+    out: list[list[int]] = []
+    for k in range(len(taken) - 1, floor - 1, -1):
+        d = taken[k]
+        base = [x.chosen for x in taken[:k]]
+        out.extend(base + [i] for i in range(d.chosen + 1, d.options))
+    return out
 
 
 def _backtrack(taken: list[Decision], floor: int = 0) -> list[int] | None:

@@ -49,19 +49,26 @@ def default_jobs() -> int:
 
 
 def _run_task(prefix: list[int], deadline: float | None) -> Any:
-    """In a worker: explore one subtree (in a thread with a big stack, as the CLI
-    does, since plans recurse deeply through the interpreter)."""
+    """In a worker: explore one subtree."""
     assert _TASK_RUNNER is not None
+    return run_in_big_stack(_TASK_RUNNER, prefix, deadline)
+
+
+def run_in_big_stack(fn: Callable[..., Any], *args: Any) -> Any:
+    """`fn(*args)` in a thread with a big stack and a high recursion limit, as the
+    CLI runs commands, since plans recurse deeply through the interpreter; its
+    exception, if any, is raised here."""
     out: list[Any] = []
     errors: list[BaseException] = []
 
     def target() -> None:
         try:
-            out.append(_TASK_RUNNER(prefix, deadline))
-        except BaseException as exc:  # noqa: BLE001 - handed back to the parent
+            out.append(fn(*args))
+        except BaseException as exc:  # noqa: BLE001 - handed back to the caller
             errors.append(exc)
 
     old = threading.stack_size()
+    sys.setrecursionlimit(max(sys.getrecursionlimit(), 200_000))
     threading.stack_size(512 * 1024 * 1024)
     try:
         worker = threading.Thread(target=target, name="seecer-task")
@@ -153,6 +160,30 @@ def merge(
         out.complete = False
         out.stop_reason = top.stop_reason
     return out
+
+
+def merge_tree(
+    root: tuple[int, ...],
+    parts: dict[tuple[int, ...], Exploration],
+    stops: Callable[[PathRecord], bool],
+) -> tuple[Exploration, list[tuple[int, ...]]] | None:
+    """`merge` applied recursively: `parts` maps the root prefix of each task to
+    its exploration, whose own `tasks` (subtrees it handed back) are other
+    entries. The sequential search's exploration of the subtree at `root`, and
+    the roots of the tasks that take part in it, in depth-first order (None if
+    the task at `root` was not run)."""
+    top = parts.get(root)
+    if top is None:
+        return None
+    kids = [merge_tree(tuple(prefix), parts, stops) for _, prefix in top.tasks]
+    used: list[int] = []
+    merged = merge(top, [k[0] if k is not None else None for k in kids], stops, used)
+    roots = [root]
+    for i in used:
+        kid = kids[i]
+        assert kid is not None  # merge uses only the parts that were run
+        roots.extend(kid[1])
+    return merged, roots
 
 
 def _stopped(out: Exploration, nothing_left: bool) -> Exploration:

@@ -255,6 +255,9 @@ class PlanVerifier:
     # ------------------------------------------------------------ the search
 
     progress = None  # a callable(paths, depth, solver_calls), set by a front end
+    # Explores the whole tree in place of this process (`seecer.verify.cluster`):
+    # a callable(verifier, limits, stop) -> Exploration, merged with `adopt`.
+    explorer = None
 
     def _progress_hook(self, ex: Exploration, record: PathRecord) -> None:
         if self.progress is not None:
@@ -265,14 +268,12 @@ class PlanVerifier:
         self._initial_check()
         limits = Limits(self.options.max_paths, self.options.timeout)
 
-        def stop(record: PathRecord) -> bool:
-            if record.end is PathEnd.INCONSISTENT:
-                return True
-            return record.end is PathEnd.VIOLATED and not self.options.all
-
+        stop = self.stops
         st = self.session.stats
         self._worker_stats = [0, 0.0, 0.0]  # solver calls, ground s, solve s in workers
-        if self.options.jobs > 1 and parallel.can_fork():
+        if self.explorer is not None:
+            exploration = self.explorer(self, limits, stop)
+        elif self.options.jobs > 1 and parallel.can_fork():
             exploration = self._explore_split(limits, stop)
         else:
             exploration = explore(self._run_path, limits, stop, self._progress_hook)
@@ -304,19 +305,10 @@ class PlanVerifier:
         top = explore(self._run_path, limits, stop, self._progress_hook, split_at=split_at)
         if not top.tasks:
             return top
-        st = self.session.stats
 
         def run_task(prefix: list[int], deadline: float | None) -> tuple:
-            self.counterexamples, self.reasons, self.inconsistency = [], [], None
-            before = (st.solver_calls, st.ground_seconds, st.solve_seconds)
             left = None if deadline is None else max(0.0, deadline - _time.perf_counter())
-            task_limits = Limits(limits.max_paths, left, parallel.cancelled)
-            ex = explore(self._run_path, task_limits, stop, root=prefix)
-            for r in ex.records:
-                if r.end is PathEnd.DONE:
-                    r.detail = None  # the concrete trace: not needed by the parent
-            after = (st.solver_calls, st.ground_seconds, st.solve_seconds)
-            return ex, self.reasons, tuple(a - b for a, b in zip(after, before, strict=True))
+            return self.run_subtree(prefix, Limits(limits.max_paths, left, parallel.cancelled))
 
         def stops(result: tuple) -> bool:
             records = result[0].records
@@ -325,8 +317,36 @@ class PlanVerifier:
         results = parallel.run_tasks([p for _, p in top.tasks], run_task, jobs, deadline, stops)
         used: list[int] = []
         merged = parallel.merge(top, [r[0] if r else None for r in results], stop, used)
-        for k in used:
-            _ex, reasons, delta = results[k]  # type: ignore[misc]
+        return self.adopt(merged, [results[k] for k in used], limits)  # type: ignore[misc]
+
+    def stops(self, record: PathRecord) -> bool:
+        """Does the search end with this path (an inconsistency; a counterexample
+        unless --all)?"""
+        if record.end is PathEnd.INCONSISTENT:
+            return True
+        return record.end is PathEnd.VIOLATED and not self.options.all
+
+    def run_subtree(self, prefix: list[int], limits: Limits) -> tuple:
+        """One task of a split search: the paths below `prefix`, depth-first.
+
+        Returns the exploration (concrete traces dropped: the parent does not need
+        them), the reasons for Unknown met, and the (solver calls, grounding s,
+        solving s) it took, for `adopt` to merge."""
+        st = self.session.stats
+        self.counterexamples, self.reasons, self.inconsistency = [], [], None
+        before = (st.solver_calls, st.ground_seconds, st.solve_seconds)
+        ex = explore(self._run_path, limits, self.stops, root=prefix)
+        for r in ex.records:
+            if r.end is PathEnd.DONE:
+                r.detail = None  # the concrete trace
+        after = (st.solver_calls, st.ground_seconds, st.solve_seconds)
+        return ex, self.reasons, tuple(a - b for a, b in zip(after, before, strict=True))
+
+    def adopt(self, merged: Exploration, used: list[tuple], limits: Limits) -> Exploration:
+        """Take a merged split search as this run's: the reasons and costs of the
+        tasks that took part (`used`: `run_subtree` results), the counterexamples
+        and the inconsistency of the merged records, and the path limit."""
+        for _ex, reasons, delta in used:
             self.reasons.extend(reasons)
             for i, d in enumerate(delta):
                 self._worker_stats[i] += d
@@ -337,7 +357,8 @@ class PlanVerifier:
             merged.complete = False
             merged.stop_reason = f"path limit reached ({limits.max_paths} paths)"
         if self.progress is not None:
-            self.progress(merged.paths, 0, st.solver_calls + int(self._worker_stats[0]))
+            calls = self.session.stats.solver_calls + int(self._worker_stats[0])
+            self.progress(merged.paths, 0, calls)
         return merged
 
     def _verdict(self, ex: Exploration) -> Verdict:
