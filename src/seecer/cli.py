@@ -99,6 +99,7 @@ def _verify(args: argparse.Namespace) -> int:
         if not sep or not name or not spec:
             raise SeecerError(f"--input {item!r}: write NAME=SORT or NAME=VALUE")
         inputs[name] = spec
+    spec = _cluster_spec(args)
     program = load_plan(args.plan)
     dom = load_domain(args.env, args.include)
     if "time" in dom.range_spans:
@@ -128,7 +129,13 @@ def _verify(args: argparse.Namespace) -> int:
             binding_path = beside
             print(f"note: using the binding {os.path.relpath(beside)}", file=sys.stderr)
     verifier = PlanVerifier(program, dom, Binding.load(binding_path), options, domain_path=args.env)
-    result = _run_with_progress(verifier)
+    if spec is not None:
+        from seecer.verify import cluster
+
+        job = cluster.job_for(args.plan, args.env, binding_path, args.include, options, dom.files)
+        result = cluster.verify(verifier, spec, job, args.connect_timeout)
+    else:
+        result = _run_with_progress(verifier)
     if result.inconsistency is not None:
         data = {"verdict": "inconsistent", "inconsistency": result.inconsistency}
         if args.json:
@@ -146,6 +153,19 @@ def _verify(args: argparse.Namespace) -> int:
     else:
         print(text_report(result))
     return result.verdict.exit_code
+
+
+def _cluster_spec(args: argparse.Namespace):
+    """`verify --cluster ADDRESS`, checked before anything is loaded (None without it)."""
+    if args.cluster is None:
+        return None
+    from seecer.verify import cluster
+
+    if args.jobs != 1:
+        raise SeecerError("--jobs and --cluster exclude each other (local:N gives N workers)")
+    if args.connect_timeout <= 0:
+        raise SeecerError("--connect-timeout: give a number of seconds above 0")
+    return cluster.parse_spec(args.cluster)
 
 
 def _run_with_progress(verifier):
@@ -285,6 +305,19 @@ def build_parser() -> argparse.ArgumentParser:
         default=1,
         metavar="N",
         help="search with N worker processes (0: one per core); same answer, less time",
+    )
+    ver.add_argument(
+        "--cluster",
+        metavar="ADDRESS",
+        help="search on a Dask cluster: tcp://HOST:PORT (a running scheduler) or local:N "
+        "(N local worker processes); needs seecer[cluster]; same answer as one process",
+    )
+    ver.add_argument(
+        "--connect-timeout",
+        type=float,
+        default=10.0,
+        metavar="SECONDS",
+        help="how long --cluster waits for the scheduler (default: 10)",
     )
     ver.add_argument(
         "--no-merge",

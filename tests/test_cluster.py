@@ -1,0 +1,372 @@
+"""`seecer verify --cluster`: the search on Dask distributed gives the sequential answer.
+
+- Dynamic splitting (`Limits.hand_back`) merged back by `parallel.merge_tree` has
+  exactly the records of the unsplit search, on random trees (no Dask needed).
+- On a `LocalCluster` of 2 worker processes: every vacuum plan and three
+  supermarket plans (the Shopping Demo, its mutant 1, Shelf Filling mutant 2)
+  get the sequential verdict, paths, path ends and counterexample paths, with
+  the tree split as finely as it goes; a worker killed during the run changes
+  nothing; a search that stops at the first counterexample leaves no task
+  behind; an unreachable scheduler is exit 2.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import random
+import signal
+import socket
+import tempfile
+import time
+from pathlib import Path
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from seecer.cli import main
+from seecer.symex.search import Decider, Decision, Limits, PathEnd, explore, untried
+from seecer.verify import cluster
+from seecer.verify.parallel import merge_tree
+from seecer.verify.sequence import Verdict
+
+ROOT = Path(__file__).resolve().parents[1]
+VAC = ROOT / "examples" / "vacuum"
+SUPER = ROOT / "examples" / "supermarket"
+
+# ---------------------------------------------------------------- splitting, no Dask
+
+
+def _tree_runner(seed: int, violated_at: int | None):
+    """A run_path over a random tree (as in test_symex_search)."""
+
+    def run(decider: Decider):
+        path: list[int] = []
+        for depth in range(6):
+            rng = random.Random(hash((seed, tuple(path))))
+            n = rng.choice([1, 1, 2, 2, 3])
+            if rng.random() < 0.15 and depth > 0:
+                break
+            path.append(decider.choose(f"d{depth}", list(range(n)), lambda o: True))
+        leaf = sum((i + 1) * 7**k for k, i in enumerate(path)) % 23
+        if violated_at is not None and leaf == violated_at:
+            return PathEnd.VIOLATED, tuple(path)
+        return PathEnd.DONE, tuple(path)
+
+    return run
+
+
+def _signature(ex) -> list[tuple]:
+    return [(r.end, tuple(d.chosen for d in r.decisions), r.detail) for r in ex.records]
+
+
+def test_untried_lists_the_siblings_deepest_first() -> None:
+    taken = [Decision("a", 3, 0), Decision("b", 1, 0), Decision("c", 3, 1)]
+    assert untried(taken) == [[0, 0, 2], [1], [2]]
+    assert untried(taken, floor=1) == [[0, 0, 2]]
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    seed=st.integers(0, 10_000),
+    every=st.integers(1, 4),
+    violated_at=st.none() | st.integers(0, 22),
+)
+def test_handed_back_subtrees_merge_to_the_sequential_search(
+    seed: int, every: int, violated_at: int | None
+) -> None:
+    """Each task hands its siblings back after `every` runs; each handed-back
+    subtree is a task of its own, split again the same way."""
+    run = _tree_runner(seed, violated_at)
+
+    def stop(r) -> bool:
+        return r.end is PathEnd.VIOLATED
+
+    whole = explore(run, Limits(), stop)
+    parts = {}
+    todo: list[tuple[int, ...]] = [()]
+    while todo:
+        prefix = todo.pop()
+        counter = iter(range(10**9))
+        limits = Limits(hand_back=lambda c=counter: next(c) % every == every - 1)
+        ex = explore(run, limits, stop, root=list(prefix))
+        assert prefix not in parts  # every subtree is handed out once
+        parts[prefix] = ex
+        todo.extend(tuple(p) for _, p in ex.tasks)
+    merged, roots = merge_tree((), parts, stop)
+    assert _signature(merged) == _signature(whole)
+    assert merged.complete == whole.complete
+    assert roots[0] == () and len(set(roots)) == len(roots)
+    if every == 1 and whole.paths > 1 and not whole.count(PathEnd.VIOLATED):
+        assert len(parts) > 1  # it did split
+
+
+def test_a_task_after_the_stop_point_stops() -> None:
+    class Var:
+        def __init__(self, value) -> None:
+            self.value = value
+
+        def get(self, timeout=None):
+            return self.value
+
+    assert cluster._StopPoint(Var([0, 1, 0]), (0, 2))() is True
+    assert cluster._StopPoint(Var([0, 1, 0]), (0, 0, 3))() is False
+    assert cluster._StopPoint(Var(None), (1,))() is False
+    assert cluster._StopPoint(Var(cluster._ALL), ())() is True
+
+
+def test_cluster_addresses() -> None:
+    assert cluster.parse_spec("local:3").workers == 3
+    assert cluster.parse_spec("tcp://127.0.0.1:8786").address == "tcp://127.0.0.1:8786"
+    for bad in ("local:0", "local:x", "127.0.0.1:8786", "tcp://nohost", "http://h:1"):
+        with pytest.raises(cluster.SeecerError):
+            cluster.parse_spec(bad)
+
+
+# ---------------------------------------------------------------- helpers
+
+
+def _verifier(plan: Path, env: Path, **opts):
+    from seecer.dec.reasoner import load_domain
+    from seecer.verify.binding import Binding
+    from seecer.verify.plan import PlanOptions, PlanVerifier, load_plan
+
+    binding = env.parent / "binding.toml"
+    bpath = str(binding) if binding.exists() else None
+    options = PlanOptions(**opts)
+    dom = load_domain(str(env))
+    verifier = PlanVerifier(
+        load_plan(str(plan)), dom, Binding.load(bpath), options, domain_path=str(env)
+    )
+    job = cluster.job_for(str(plan), str(env), bpath, [], options, dom.files)
+    return verifier, job
+
+
+def _answer(result) -> tuple:
+    """What the cluster must not change (as --jobs): verdict, paths, how each path
+    ended, each counterexample's path through the plan, completeness."""
+    cxs = [[p.what for p in cx.path] for cx in result.counterexamples]
+    ends = [r.end for r in result.exploration.records]
+    return result.verdict, result.paths, ends, cxs, result.exploration.complete
+
+
+@pytest.mark.parametrize("absolute", [False, True])
+def test_a_worker_without_the_files_writes_them_and_agrees(tmp_path: Path, absolute: bool) -> None:
+    """A worker that cannot see the client's files (another machine) loads the
+    copies the job carries, and explores the same paths."""
+    plan, env = VAC / "vacuum.lisp", VAC / "vacuum_plan.e"
+    verifier, job = _verifier(plan, env)
+    sequential = verifier.run()
+    gone = tmp_path / "client-dir"  # the client's directory, absent here
+    names = {
+        "plan": "plans/vacuum.lisp",
+        "env": "envs/vacuum_plan.e",
+        "loaded": "envs/vacuum.e",  # vacuum_plan.e loads vacuum.e beside it
+    }
+    if absolute:
+        names = {k: str(gone / v) for k, v in names.items()}
+    texts = {
+        "plan": plan.read_text(),
+        "env": env.read_text(),
+        "loaded": (VAC / "vacuum.e").read_text(),
+    }
+    elsewhere = cluster.Job(
+        f"{job.key}-elsewhere-{absolute}",
+        str(gone),
+        names["plan"],
+        names["env"],
+        None,
+        (),
+        tuple((names[k], texts[k]) for k in names),
+        job.options,
+    )
+    worker_side = cluster._build(elsewhere)
+    ex, reasons, _delta = worker_side.run_subtree([], Limits())
+    assert [r.end for r in ex.records] == [r.end for r in sequential.exploration.records]
+    assert ex.paths == sequential.paths == 4 and not reasons
+    written = Path(tempfile.gettempdir(), "seecer-cluster", elsewhere.key)
+    for rel in ("plans/vacuum.lisp", "envs/vacuum_plan.e", "envs/vacuum.e"):
+        assert (written / str(gone / rel).lstrip(os.sep)).is_file()
+    assert not gone.exists()
+
+
+def test_the_job_key_follows_the_contents(tmp_path: Path) -> None:
+    plan = tmp_path / "p.lisp"
+    plan.write_text((VAC / "vacuum.lisp").read_text())
+    env = VAC / "vacuum_plan.e"
+    from seecer.dec.reasoner import load_domain
+    from seecer.verify.plan import PlanOptions
+
+    files = load_domain(str(env)).files
+    one = cluster.job_for(str(plan), str(env), None, [], PlanOptions(), files)
+    same = cluster.job_for(str(plan), str(env), None, [], PlanOptions(jobs=4), files)
+    plan.write_text(plan.read_text() + "\n; edited\n")
+    edited = cluster.job_for(str(plan), str(env), None, [], PlanOptions(), files)
+    assert one.key == same.key != edited.key
+    assert not any("foundations" in name for name, _ in one.files)
+
+
+# ---------------------------------------------------------------- on a LocalCluster
+
+
+@pytest.fixture(scope="module")
+def client():
+    import logging
+
+    distributed = pytest.importorskip("distributed")
+    with (
+        distributed.LocalCluster(
+            n_workers=2,
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=None,
+            silence_logs=logging.ERROR,
+        ) as local,
+        distributed.Client(local) as c,
+    ):
+        yield c
+
+
+def _on_cluster(client, plan: Path, env: Path, split_after=0.0, on_result=None, **opts):
+    verifier, job = _verifier(plan, env, **opts)
+    search = cluster.ClusterSearch(client, job, split_after, on_result=on_result)
+    verifier.explorer = search
+    return verifier.run(), search.stats
+
+
+def _sequential(plan: Path, env: Path, **opts):
+    verifier, _job = _verifier(plan, env, **opts)
+    return verifier.run()
+
+
+def _our_tasks(client) -> list:
+    return client.run_on_scheduler(
+        lambda dask_scheduler: [k for k in dask_scheduler.tasks if str(k).startswith("seecer-")]
+    )
+
+
+def _idle(client) -> None:
+    """No task of ours is left on the scheduler or executing on a worker."""
+    for _ in range(50):  # the scheduler forgets released keys asynchronously
+        if not _our_tasks(client):
+            break
+        time.sleep(0.1)
+    assert _our_tasks(client) == []
+    executing = client.run(lambda dask_worker: dask_worker.state.executing_count)
+    assert set(executing.values()) == {0}
+
+
+VACUUM = sorted(p.name for p in VAC.glob("*.lisp"))
+SUPERMARKET = [
+    ("shopping_demo.lisp", "shopping.e"),
+    ("shopping_demo_mod1.lisp", "shopping.e"),
+]
+
+
+@pytest.mark.parametrize("plan", VACUUM)
+@pytest.mark.parametrize("collect_all", [False, True])
+def test_vacuum_plans_on_the_cluster(client, plan: str, collect_all: bool) -> None:
+    env = VAC / "vacuum_plan.e"
+    one = _sequential(VAC / plan, env, all=collect_all)
+    result, stats = _on_cluster(client, VAC / plan, env, all=collect_all)
+    assert _answer(result) == _answer(one)
+    if one.paths > 1:
+        assert stats.tasks > 1  # split_after=0: the tree was split
+    _idle(client)
+
+
+@pytest.mark.parametrize("plan,env", SUPERMARKET)
+def test_supermarket_plans_on_the_cluster(client, plan: str, env: str) -> None:
+    one = _sequential(SUPER / plan, SUPER / env)
+    result, stats = _on_cluster(client, SUPER / plan, SUPER / env)
+    assert _answer(result) == _answer(one)
+    assert result.verdict is (Verdict.SAFE if plan == "shopping_demo.lisp" else Verdict.UNSAFE)
+    assert not stats.lost
+    # nothing counted twice: each path of the answer comes from one task
+    assert result.paths == one.paths
+    _idle(client)
+
+
+def test_a_worker_killed_during_the_run_changes_nothing(client) -> None:
+    plan, env = SUPER / "shopping_demo.lisp", SUPER / "shopping.e"
+    one = _sequential(plan, env)
+    pids = client.run(os.getpid)
+    killed: list[tuple[str, list]] = []
+
+    def kill_a_busy_worker(_result) -> None:
+        if killed:
+            return
+        for _ in range(100):
+            busy = {w: ks for w, ks in client.processing().items() if ks and w in pids}
+            if busy:
+                worker, keys = sorted(busy.items())[0]
+                os.kill(pids[worker], signal.SIGKILL)
+                killed.append((worker, list(keys)))
+                return
+            time.sleep(0.01)
+
+    result, stats = _on_cluster(client, plan, env, on_result=kill_a_busy_worker)
+    assert killed and killed[0][1], "no worker was busy when the test wanted to kill one"
+    assert _answer(result) == _answer(one)
+    assert result.verdict is Verdict.SAFE and result.paths == 16
+    client.wait_for_workers(2, timeout=60)
+    _idle(client)
+
+
+def test_stopping_at_the_first_counterexample_leaves_no_task(client) -> None:
+    """Shelf Filling mutant 2 fails on its 6th path; the tasks after it end."""
+    plan, env = SUPER / "shelf_filling_mod2.lisp", SUPER / "shelf_filling.e"
+    one = _sequential(plan, env)
+    result, stats = _on_cluster(client, plan, env)
+    assert result.verdict is Verdict.UNSAFE and result.paths == 6
+    assert not result.exploration.complete  # stopped early, as the sequential search
+    assert _answer(result) == _answer(one)
+    _idle(client)
+
+
+# ---------------------------------------------------------------- the command line
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def test_cli_on_a_running_scheduler(client, capsys) -> None:
+    args = [str(VAC / "vacuum_mutant_no_second_clean.lisp"), "--env", str(VAC / "vacuum_plan.e")]
+    assert main(["verify", *args, "--json"]) == 1
+    sequential = json.loads(capsys.readouterr().out)
+    address = client.scheduler.address
+    assert address.startswith("tcp://127.0.0.1:")
+    assert main(["verify", *args, "--json", "--cluster", address]) == 1
+    on_cluster = json.loads(capsys.readouterr().out)
+    assert on_cluster["verdict"] == sequential["verdict"] == "unsafe"
+    assert on_cluster["paths"] == sequential["paths"]
+    assert on_cluster["counterexample"]["path"] == sequential["counterexample"]["path"]
+    _idle(client)
+
+
+def test_unreachable_scheduler_is_bad_input(capsys) -> None:
+    address = f"tcp://127.0.0.1:{_free_port()}"
+    args = [str(VAC / "vacuum.lisp"), "--env", str(VAC / "vacuum_plan.e")]
+    code = main(["verify", *args, "--cluster", address, "--connect-timeout", "1"])
+    err = capsys.readouterr().err
+    assert code == 2
+    assert f"--cluster {address}: no Dask scheduler answered within 1 s" in err
+    assert "Traceback" not in err
+
+
+@pytest.mark.parametrize(
+    "extra,message",
+    [
+        (["--cluster", "local:0"], "write local:N"),
+        (["--cluster", "scheduler:8786"], "tcp://HOST:PORT"),
+        (["--cluster", "local:2", "--jobs", "2"], "exclude each other"),
+    ],
+)
+def test_bad_cluster_options(capsys, extra: list[str], message: str) -> None:
+    args = [str(VAC / "vacuum.lisp"), "--env", str(VAC / "vacuum_plan.e")]
+    assert main(["verify", *args, *extra]) == 2
+    assert message in capsys.readouterr().err
