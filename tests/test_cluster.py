@@ -12,11 +12,13 @@
 
 from __future__ import annotations
 
+import importlib.util
 import json
 import os
 import random
 import signal
 import socket
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -235,9 +237,16 @@ def _on_cluster(client, plan: Path, env: Path, split_after=0.0, on_result=None, 
     return verifier.run(), search.stats
 
 
+_SEQUENTIAL: dict[tuple, object] = {}
+
+
 def _sequential(plan: Path, env: Path, **opts):
-    verifier, _job = _verifier(plan, env, **opts)
-    return verifier.run()
+    """The sequential search's result (computed once per plan and options)."""
+    key = (plan, env, tuple(sorted(opts.items())))
+    if key not in _SEQUENTIAL:
+        verifier, _job = _verifier(plan, env, **opts)
+        _SEQUENTIAL[key] = verifier.run()
+    return _SEQUENTIAL[key]
 
 
 def _our_tasks(client) -> list:
@@ -285,6 +294,17 @@ def test_supermarket_plans_on_the_cluster(client, plan: str, env: str) -> None:
     assert not stats.lost
     # nothing counted twice: each path of the answer comes from one task
     assert result.paths == one.paths
+    # a worker builds its verifier once per job, and keeps it for its later tasks
+    assert stats.tasks > 2
+    assert sum(1 for r in stats.results.values() if r.setup_seconds > 0) <= 2
+    _idle(client)
+
+
+def test_a_timeout_on_the_cluster_is_unknown_never_safe(client) -> None:
+    plan, env = SUPER / "shopping_demo.lisp", SUPER / "shopping.e"
+    result, _stats = _on_cluster(client, plan, env, timeout=0.05)
+    assert result.verdict is Verdict.UNKNOWN
+    assert "timeout after 0.05 s" in result.reasons
     _idle(client)
 
 
@@ -348,6 +368,16 @@ def test_cli_on_a_running_scheduler(client, capsys) -> None:
     _idle(client)
 
 
+def test_cli_on_a_local_cluster(capsys) -> None:
+    args = [str(VAC / "vacuum.lisp"), "--env", str(VAC / "vacuum_plan.e"), "--json"]
+    assert main(["verify", *args, "--cluster", "local:1"]) == 0
+    captured = capsys.readouterr()
+    data = json.loads(captured.out)
+    assert data["verdict"] == "safe" and data["paths"] == 4
+    has_dashboard = importlib.util.find_spec("bokeh") is not None
+    assert ("note: Dask dashboard at http://" in captured.err) == has_dashboard
+
+
 def test_unreachable_scheduler_is_bad_input(capsys) -> None:
     address = f"tcp://127.0.0.1:{_free_port()}"
     args = [str(VAC / "vacuum.lisp"), "--env", str(VAC / "vacuum_plan.e")]
@@ -370,3 +400,31 @@ def test_bad_cluster_options(capsys, extra: list[str], message: str) -> None:
     args = [str(VAC / "vacuum.lisp"), "--env", str(VAC / "vacuum_plan.e")]
     assert main(["verify", *args, *extra]) == 2
     assert message in capsys.readouterr().err
+
+
+# ---------------------------------------------------------------- the benchmark's simulation
+
+
+def _simulate():
+    spec = importlib.util.spec_from_file_location(
+        "bench_cluster", ROOT / "benchmarks" / "cluster.py"
+    )
+    module = importlib.util.module_from_spec(spec)
+    assert spec.loader is not None
+    sys.modules.setdefault("bench_cluster", module)  # dataclasses look their module up
+    spec.loader.exec_module(module)
+    return module.simulate, module.SimTask
+
+
+def test_the_scheduler_simulation_on_trees_worked_by_hand() -> None:
+    simulate, SimTask = _simulate()
+    chain = {(): SimTask(None, 1.0), (1,): SimTask((), 1.0), (1, 1): SimTask((1,), 1.0)}
+    # a chain gains nothing from workers: 3 x (overhead + work) + one set-up
+    for workers in (1, 2, 16):
+        assert simulate(chain, workers, 0.5, 0.1) == pytest.approx(3.8)
+    fan = {(): SimTask(None, 1.0)} | {(i,): SimTask((), 1.0) for i in range(1, 5)}
+    assert simulate(fan, 1, 0.0, 0.0) == pytest.approx(5.0)
+    assert simulate(fan, 2, 0.0, 0.0) == pytest.approx(3.0)
+    assert simulate(fan, 16, 0.0, 0.0) == pytest.approx(2.0)
+    # each worker pays its set-up once: 2 workers, 2 set-ups on the fan's children
+    assert simulate(fan, 2, 0.5, 0.0) == pytest.approx(1.5 + 0.5 + 2.0)

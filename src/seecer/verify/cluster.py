@@ -135,13 +135,22 @@ def connect(spec: ClusterSpec, timeout: float = DEFAULT_CONNECT_TIMEOUT) -> Iter
 
 
 def dashboard(client: Any) -> str | None:
-    """The Dask dashboard's address, when the scheduler runs one."""
+    """The Dask dashboard's address, when the scheduler runs one (without bokeh
+    its page only says to install bokeh: then there is none)."""
     try:
         if "dashboard" not in client.scheduler_info().get("services", {}):
+            return None
+        if not client.run_on_scheduler(_has_bokeh):
             return None
         return str(client.dashboard_link)
     except Exception:  # noqa: BLE001 - a missing dashboard is no error
         return None
+
+
+def _has_bokeh() -> bool:
+    import importlib.util
+
+    return importlib.util.find_spec("bokeh") is not None
 
 
 # ---------------------------------------------------------------- the job
@@ -434,6 +443,8 @@ class ClusterSearch:
             exploration.stop_reason = "a task was lost on the cluster: " + "; ".join(
                 sorted(set(stats.lost.values()))
             )
+        elif not exploration.complete and exploration.stop_reason.startswith("timeout after"):
+            exploration.stop_reason = f"timeout after {limits.timeout:g} s"  # not a task's rest
         return verifier.adopt(exploration, [stats.results[r].part for r in roots], limits)
 
     def _drive(
