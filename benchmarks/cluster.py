@@ -210,6 +210,7 @@ def main() -> int:
     for name in args.only or list(INSTANCES):
         print(f"measuring {name} ...", file=sys.stderr, flush=True)
         rows.append(measure(name, args.timeout, args.split_after))
+        print(json.dumps(rows[-1]), file=sys.stderr, flush=True)  # each row when done
     load = os.getloadavg()
     machine = f"{cpu_name()}, {os.cpu_count()} cores, load average {load[0]:.1f} at the end"
     if args.json:

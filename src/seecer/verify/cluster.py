@@ -475,6 +475,8 @@ class ClusterSearch:
             pending.add(client.submit(run_task, *args, key=key, pure=False))
 
         submit((), None)
+        if self.progress is not None:
+            self.progress(0, 1, _workers(client))
         for fut in pending:
             prefix = keys[fut.key]
             try:
