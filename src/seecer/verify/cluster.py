@@ -34,6 +34,7 @@ only when no task of it is left on the cluster.
 from __future__ import annotations
 
 import hashlib
+import heapq
 import logging
 import os
 import sys
@@ -56,6 +57,7 @@ from seecer.verify import parallel
 DEFAULT_SPLIT_AFTER = 1.0  # seconds a task runs before it hands its siblings back
 DEFAULT_CONNECT_TIMEOUT = 10.0
 _POLL_EVERY = 0.2  # seconds between a task's looks at the stop point
+_IN_FLIGHT_PER_WORKER = 2  # tasks at the scheduler per worker; the others wait in order
 _ALL = "all"  # the stop point that ends every task (an error, an interruption)
 
 
@@ -456,16 +458,24 @@ class ClusterSearch:
         stop: Callable[[PathRecord], bool],
     ) -> None:
         """Submit the root, then the subtrees each result hands back, until no task
-        is left; a task's own error is raised once every task has ended."""
+        is left; a task's own error is raised once every task has ended.
+
+        Subtrees handed back wait here and go to the scheduler first in depth-first
+        order, a few per worker at a time: the cluster works near the front of the
+        sequential search, so a search that stops early stops about where the
+        sequential one does (submitting all at once runs them breadth-first, far
+        past a counterexample). Dask still places every task."""
         distributed = _distributed()
         client, stats = self.client, self.stats
         lost_kinds = _lost_errors(distributed)
         pending = distributed.as_completed()
         keys: dict[str, tuple[int, ...]] = {}
+        waiting: list[tuple[list[int], tuple[int, ...], tuple[int, ...]]] = []  # a heap
         point: list[int] | None = None  # the first path that stops the search
         failure: BaseException | None = None
         paths = 0
         last_report = 0.0
+        window = _IN_FLIGHT_PER_WORKER * max(1, _workers(client))
 
         def submit(prefix: tuple[int, ...], parent: tuple[int, ...] | None) -> None:
             key = f"seecer-{run_id}-" + (".".join(map(str, prefix)) or "root")
@@ -473,6 +483,12 @@ class ClusterSearch:
             stats.parents[prefix] = parent
             args = (job, prefix, deadline, self.split_after, point_var.name)
             pending.add(client.submit(run_task, *args, key=key, pure=False))
+
+        def fill() -> None:
+            while waiting and pending.count() < window and failure is None:
+                order, prefix, parent = heapq.heappop(waiting)
+                if point is None or order < point:  # after the stop point: never needed
+                    submit(prefix, parent)
 
         submit((), None)
         if self.progress is not None:
@@ -483,6 +499,7 @@ class ClusterSearch:
                 res: TaskResult = fut.result()
             except lost_kinds as exc:  # the cluster lost it: Unknown, never Safe
                 stats.lost[prefix] = f"{type(exc).__name__}: {exc}"
+                fill()
                 continue
             except Exception as exc:  # noqa: BLE001 - raised as --jobs does, once all end
                 if failure is None:
@@ -504,12 +521,15 @@ class ClusterSearch:
                     point = path
                     point_var.set(point)
             for _, sub in ex.tasks:
-                if point is None or sub < point:  # after the stop point: never needed
-                    submit(tuple(sub), prefix)
+                heapq.heappush(waiting, (list(sub), tuple(sub), prefix))
             now = _time.perf_counter()
-            if self.progress is not None and now - last_report > 0.25:
+            if now - last_report > 0.25:
                 last_report = now
-                self.progress(paths, _running(client, keys), _workers(client))
+                workers = _workers(client)
+                window = _IN_FLIGHT_PER_WORKER * max(1, workers)
+                if self.progress is not None:
+                    self.progress(paths, _running(client, keys), workers)
+            fill()
         if failure is not None:
             raise failure
 
