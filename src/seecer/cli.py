@@ -167,10 +167,12 @@ def _verify(args: argparse.Namespace) -> int:
         if not sep or not name or not spec:
             raise SeecerError(f"--input {item!r}: write NAME=SORT or NAME=VALUE")
         inputs[name] = spec
+    spec = _cluster_spec(args)
     from seecer.cpl.check import load_for_verify, plan_features
 
     features = plan_features(args.feature, args.no_feature)
     program, entry, externals = load_for_verify(args.plan, args.entry, features, args.strict)
+    plan_reading = (args.entry, tuple(sorted(features)), args.strict)
     dom = load_domain(args.env, args.include)
     if "time" in dom.range_spans:
         print(
@@ -209,7 +211,15 @@ def _verify(args: argparse.Namespace) -> int:
         from seecer.verify.externals import match
 
         verifier.external_specs = match(binding.externals, externals, str(binding_path))
-    result = _run_with_progress(verifier)
+    if spec is not None:
+        from seecer.verify import cluster
+
+        job = cluster.job_for(
+            args.plan, args.env, binding_path, args.include, options, dom.files, plan_reading
+        )
+        result = cluster.verify(verifier, spec, job, args.connect_timeout)
+    else:
+        result = _run_with_progress(verifier)
     if result.inconsistency is not None:
         data = {"verdict": "inconsistent", "inconsistency": result.inconsistency}
         if args.json:
@@ -235,6 +245,19 @@ def _lint(plan_path: str, dom, binding) -> None:
 
     for warning in lint_plan(read_file(plan_path), dom, binding):
         print(warning, file=sys.stderr)
+
+
+def _cluster_spec(args: argparse.Namespace):
+    """`verify --cluster ADDRESS`, checked before anything is loaded (None without it)."""
+    if args.cluster is None:
+        return None
+    from seecer.verify import cluster
+
+    if args.jobs != 1:
+        raise SeecerError("--jobs and --cluster exclude each other (local:N gives N workers)")
+    if args.connect_timeout <= 0:
+        raise SeecerError("--connect-timeout: give a number of seconds above 0")
+    return cluster.parse_spec(args.cluster)
 
 
 def _run_with_progress(verifier):
@@ -438,6 +461,19 @@ def build_parser() -> argparse.ArgumentParser:
         default=1,
         metavar="N",
         help="search with N worker processes (0: one per core); same answer, less time",
+    )
+    ver.add_argument(
+        "--cluster",
+        metavar="ADDRESS",
+        help="search on a Dask cluster: tcp://HOST:PORT (a running scheduler) or local:N "
+        "(N local worker processes); needs seecer[cluster]; same answer as one process",
+    )
+    ver.add_argument(
+        "--connect-timeout",
+        type=float,
+        default=10.0,
+        metavar="SECONDS",
+        help="how long --cluster waits for the scheduler (default: 10)",
     )
     ver.add_argument(
         "--no-merge",
