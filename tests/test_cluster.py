@@ -176,7 +176,7 @@ def test_a_worker_without_the_files_writes_them_and_agrees(tmp_path: Path, absol
     elsewhere = cluster.Job(
         f"{job.key}-elsewhere-{absolute}",
         str(gone),
-        names["plan"],
+        (names["plan"],),
         names["env"],
         None,
         (),
@@ -304,7 +304,7 @@ def test_a_timeout_on_the_cluster_is_unknown_never_safe(client) -> None:
     plan, env = SUPER / "shopping_demo.lisp", SUPER / "shopping.e"
     result, _stats = _on_cluster(client, plan, env, timeout=0.05)
     assert result.verdict is Verdict.UNKNOWN
-    assert "timeout after 0.05 s" in result.reasons
+    assert any(r.startswith("timeout after 0.05 s") for r in result.reasons), result.reasons
     _idle(client)
 
 
