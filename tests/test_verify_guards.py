@@ -256,3 +256,32 @@ def test_default_jobs_follows_this_process_cpu_affinity() -> None:
     )
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.strip() == "1"
+
+
+T0_ENV = """\
+load foundations/Root.e
+load foundations/EC.e
+fluent Bad
+event Go
+HoldsAt(Bad,0).
+safety NeverBad: [time] !HoldsAt(Bad,time).
+"""
+
+
+@pytest.mark.parametrize("flags", [[], ["--jobs", "2"], ["--no-merge"]])
+def test_a_safety_property_failing_at_timepoint_0_is_one_counterexample(
+    tmp_path: Path, capsys, flags: list[str]
+) -> None:
+    """Whatever the plan does, the environment's initial state already breaks the
+    property: Unsafe with a counterexample at timepoint 0 and no action (this was an
+    internal error, exit 70)."""
+    go = "(defun main () (exe:perform (desig:an action (type go))))"
+    plan, env = _files(tmp_path, T0_ENV, go)
+    code, data, err = _verify(capsys, plan, "--env", env, *flags)
+    assert (code, data["verdict"]) == (1, "unsafe"), err
+    (cx,) = data["counterexamples"]
+    assert cx["violations"] == [
+        {"property": "NeverBad", "kind": "safety", "instance": {"time": 0}, "time": 0}
+    ]
+    assert cx["actions"] == {} and cx["initial_state"] == ["Bad()"]
+    assert data["paths"] == 1

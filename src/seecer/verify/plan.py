@@ -323,6 +323,8 @@ class PlanVerifier:
             self._initial_check()
         except Interrupted as stop:
             return self._result(mark_interrupted(Exploration(), stop.reason, None), start)
+        except _Stop as stop:  # a safety property fails at timepoint 0, whatever the plan does
+            return self._result(Exploration([PathRecord(stop.end, [], stop.detail)]), start)
 
         stop = self.stops
         self._worker_stats = [0, 0.0, 0.0]  # solver calls, ground s, solve s in workers
@@ -454,11 +456,11 @@ class PlanVerifier:
                 "the environment has no model at timepoint 0: it contradicts itself "
                 "(run `seecer dec` on it to see an unsatisfiable core)"
             )
+        self._fresh_path()
         self._check(self.safety, "safety", [])
 
-    def _run_path(self, decider: Decider) -> tuple[PathEnd, Any]:
-        self.replay.start()
-        self.decider = decider
+    def _fresh_path(self) -> None:
+        """The state of a path before its first action."""
         self._decided: dict[tuple, bool] = {}
         self._chosen: dict[SymChoice, tuple] = {}
         self.knowledge = Knowledge()
@@ -466,6 +468,11 @@ class PlanVerifier:
         self.actions: dict[int, list[tuple]] = {}  # (event, condition) per timepoint
         self.action_spans: dict[int, list[Any]] = {}  # the performs' spans per timepoint
         self.pending: tuple[int, list[tuple], list] | None = None
+
+    def _run_path(self, decider: Decider) -> tuple[PathEnd, Any]:
+        self.replay.start()
+        self.decider = decider
+        self._fresh_path()
         world = _World(self)
         interp = SymbolicInterpreter(
             self.program, world, _Oracle(self), self.options.max_steps, self._native_cache
