@@ -12,6 +12,7 @@ from collections.abc import Sequence
 from seecer.cpl import core as c
 from seecer.cpl import lambdalist
 from seecer.cpl.builtins import BUILTINS, arity_text
+from seecer.cpl.errors import CplError
 from seecer.cpl.forms import Form, Keyword, Number, SList, String, Symbol, head_name, show
 from seecer.cpl.lambdalist import LambdaList
 from seecer.cpl.language import LangState, normalize
@@ -47,6 +48,10 @@ class Expander:
         self.globals: set[str] = set()
         self._counter = 0
         self.lang = LangState()
+        #: when set, a call of a known function with the wrong number of arguments is a
+        #: warning kept here and an error only when it runs (see `call`)
+        self.defer_arity = False
+        self.arity_warnings: list[CplError] = []
 
     # ------------------------------------------------------------ names
     def fresh(self, base: str) -> str:
@@ -175,7 +180,24 @@ class Expander:
         return tuple(self.expr(f, scope) for f in forms)
 
     def call(self, head: Symbol, args: Sequence[Form], scope: Scope, form: Form) -> c.Expr:
-        """A call of a named function, arity-checked."""
+        """A call of a named function, arity-checked.
+
+        With `defer_arity` (as `seecer.cpl.load` reads plan files), a known function called
+        with the wrong number of arguments is not an error of the whole file: as in Common
+        Lisp (SBCL only warns when it compiles such a call), the call signals a PROGRAM-ERROR
+        when it runs, after its arguments are evaluated, and
+        code that never reaches it is unaffected.
+        """
+        problem = self.arity_problem(head.name, len(args)) if self.defer_arity else None
+        if problem is not None:
+            self.arity_warnings.append(
+                CplError(f"{problem}: it signals an error when run", form.span)
+            )
+            message = c.Const(Symbol("PROGRAM-ERROR"), form.span)
+            text = problem.replace("~", "~~")
+            control = (c.Const(Keyword("FORMAT-CONTROL"), form.span), c.Const(text, form.span))
+            cond = c.Call("MAKE-CONDITION", (message, *control), form.span)
+            return c.Seq((*self.exprs(args, scope), c.Fail(cond, (), form.span)), form.span)
         self.check_arity(head, len(args), form)
         lambdalist.check_keywords(head.name, self.functions.get(head.name), args, form)
         return c.Call(head.name, self.exprs(args, scope), form.span)
@@ -184,16 +206,23 @@ class Expander:
         """`#'name` of a function defined nowhere (an error here; see `seecer.cpl.load`)."""
         raise error(f"unknown function {name.name}", form)
 
-    def check_arity(self, head: Symbol, n: int, form: Form) -> None:
-        """Raise unless `head` names a known function that accepts `n` arguments."""
-        name = head.name
+    def arity_problem(self, name: str, n: int) -> str | None:
+        """Why the known function `name` does not take `n` arguments (None: it does, or unknown)."""
         if name in self.functions:
             params = self.functions[name]
             if not params.accepts(n):
-                raise error(f"{name} expects {params.describe()} arguments, got {n}", form)
+                return f"{name} expects {params.describe()} arguments, got {n}"
         elif name in BUILTINS:
             low, high = BUILTINS[name]
             if n < low or (high is not None and n > high):
-                raise error(f"{name} expects {arity_text(name)} arguments, got {n}", form)
-        else:
+                return f"{name} expects {arity_text(name)} arguments, got {n}"
+        return None
+
+    def check_arity(self, head: Symbol, n: int, form: Form) -> None:
+        """Raise unless `head` names a known function that accepts `n` arguments."""
+        name = head.name
+        problem = self.arity_problem(name, n)
+        if problem is not None:
+            raise error(problem, form)
+        if name not in self.functions and name not in BUILTINS:
             raise error(f"unknown function or unsupported form {name} in {show(form)}", form)

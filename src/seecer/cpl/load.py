@@ -118,6 +118,7 @@ def load_plan_files(
     reach = reachable(program, entry_name) if entry_name is not None else None
     ignored_spans = {w.span for w in ignored}
     loaded.warnings.extend(ignored)
+    loaded.warnings.extend(expander.arity_warnings)
     for index in sorted(set_aside):
         err = set_aside[index]
         name = defined[index]
@@ -154,6 +155,7 @@ class _LenientExpander(Expander):
     def __init__(self, forms: Sequence[Form]) -> None:
         super().__init__(forms)
         self.externals: dict[str, External] = {}
+        self.defer_arity = True
 
     def check_arity(self, head: Symbol, n: int, form: Form) -> None:
         name = head.name
