@@ -8,7 +8,8 @@ are keywords, a nested designator form is a designator, and a list is data whose
 elements are read the same way (`(gripper (left right))` is the list `(:left
 :right)`), unless its head is a function, macro or special form seecer knows: then
 it is a call (CRAM reads every list as data, but plans written for seecer compute
-values there, e.g. `(pose (make-identity-pose))`).
+values there, e.g. `(pose (make-identity-pose))`), unless it calls a global function
+with a number of arguments it does not take.
 
 `when` clauses become one `core.Designator` per combination of their tests (so a
 symbolic test merges or splits as any branch); `?variable` properties are spliced in
@@ -136,17 +137,38 @@ def value(ex: Expander, form: Form, scope: Scope) -> c.Expr:
 
 def _is_code(ex: Expander, form: Form, scope: Scope) -> bool:
     """A list whose head is a function, macro or special form seecer knows is a call
-    (CRAM would read it as data, but plans written for seecer call functions there)."""
+    (CRAM would read it as data, but plans written for seecer call functions there).
+
+    Not when the list, or a list in it, calls a global function with a number of
+    arguments it does not take (`(pose (make-pose-stamped "map" 0 v
+    (cl-transforms:make-quaternion)))`): as a call it could only fail, so it is read as
+    CRAM reads it, as data.
+    """
     name = head_name(form)
     if name is None:
         return False
-    return (
+    known = (
         name in scope.functions
         or name in ex.functions
         or name in BUILTINS
         or name in SPECIALS
         or name in ex.lang.macros
     )
+    return known and not _bad_arity_inside(ex, form, scope)
+
+
+def _bad_arity_inside(ex: Expander, form: Form, scope: Scope, depth: int = 0) -> bool:
+    """Whether `form` or a list in it calls a global function with the wrong number of
+    arguments (quoted lists and nested designators are not looked into)."""
+    if not isinstance(form, SList) or not form.items or depth > 50:
+        return False
+    name = head_name(form)
+    if name == "QUOTE" or is_designator_form(form):
+        return False
+    if name is not None and name not in scope.functions:
+        if ex.arity_problem(name, len(form.items) - 1) is not None:
+            return True
+    return any(_bad_arity_inside(ex, item, scope, depth + 1) for item in form.items[1:])
 
 
 def datum_of(parts: list[c.Expr]) -> tuple:
