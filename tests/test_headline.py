@@ -126,3 +126,90 @@ def test_a_call_that_cannot_succeed_in_a_designator_is_data(tmp_path, capsys) ->
     # a call that takes its arguments is still a call (plans written for seecer)
     assert going["target"]["pose"] != (":MAKE-3D-VECTOR", 1, 2, 3)
     assert not isinstance(going["target"]["pose"], tuple)
+
+
+# ---------------------------------------------------------------- the 2019 Shopping Demo
+BASKET = ROOT / "tests" / "plans" / "basket_demo.lisp"
+ENV_2019 = str(ROOT / "examples" / "supermarket" / "shopping_2019.e")
+BINDING_2019 = str(ROOT / "examples" / "supermarket" / "binding_2019.toml")
+VERIFY_2019 = ["--env", ENV_2019, "--binding", BINDING_2019, "--entry", "basket-demo::demo"]
+
+
+def verify_json(plan: Path, capsys) -> tuple[int, dict]:
+    code = main(["verify", str(plan), *VERIFY_2019, "--json"])
+    return code, json.loads(capsys.readouterr().out)
+
+
+def test_basket_demo_checks_with_its_externals(capsys) -> None:
+    assert main(["check", str(BASKET)]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out[-1] == "supported: 3 of 3 functions expand, 0 errors, 0 warnings, 8 externals"
+    assert not any("warning:" in line for line in out)
+
+
+def test_basket_demo_detects_from_where_the_world_sees_nothing(capsys) -> None:
+    """As the 2019 plan: it detects from the pose it drops from (TablePose here), and in
+    the supermarket world only DetectionPose sees the shelf: Error right after Detecting."""
+    code, data = verify_json(BASKET, capsys)
+    assert code == 1 and data["verdict"] == "unsafe"
+    cex = data["counterexamples"][0]
+    assert cex["actions"] == {
+        "0": ["Transporting(Heitmann, TopFarLeft)"],
+        "1": ["Going(TablePose)"],
+        "2": ["Detecting(Dove)"],
+    }
+    failed = {v["property"]: v.get("time") for v in cex["violations"]}
+    assert failed["NoError"] == 3
+    assert "IntendedEffects" in failed
+    assert "Error()" in cex["changes"]["3"]["+"]
+
+
+def _fixed(text: str) -> str:
+    """The basket demo with the two steps the supermarket world needs: detect from the
+    detection pose, then go back and lower the torso to the table's height."""
+    text = text.replace(
+        "    (shelve :heitmann *shelf-spot-a*)\n",
+        "    (shelve :heitmann *shelf-spot-a*)\n"
+        "    (shelve :denkmit (cl-transforms-stamped:make-pose-stamped\n"
+        '                      "map" 0 (cl-transforms:make-3d-vector -1.2 1 1.2)\n'
+        "                      (cl-transforms:make-identity-rotation)))\n",
+    )
+    detect = "    (setf ?seen (exe:perform"
+    look = (
+        "    (let ((?there (cl-transforms-stamped:make-pose-stamped\n"
+        '                   "map" 0 (cl-transforms:make-3d-vector -1.5 1 0)\n'
+        "                   (cl-transforms:make-identity-rotation))))\n"
+        "      (exe:perform (desig:an action (type going)"
+        " (target (desig:a location (pose ?there))))))\n"
+    )
+    text = text.replace(detect, look + detect)
+    fetch = "    (setf (btr:joint-state"
+    back = (
+        "    (exe:perform (desig:an action (type going)"
+        " (target (desig:a location (pose ?base)))))\n"
+        "    (exe:perform (desig:an action (type moving-torso) (joint-angle :low)))\n"
+    )
+    return text.replace(fetch, back + fetch)
+
+
+def test_basket_demo_fixed_for_the_world_is_safe(tmp_path, capsys) -> None:
+    fixed = _fixed(BASKET.read_text(encoding="utf-8"))
+    assert fixed.count("moving-torso") == 1 and fixed.count(":denkmit") == 1
+    plan = write(tmp_path, "fixed.lisp", fixed)
+    code, data = verify_json(plan, capsys)
+    assert data["verdict"] == "safe", data.get("counterexamples")
+    assert code == 0
+    # without lowering the torso the drop onto the table fails: the torso starts anywhere
+    plan2 = write(
+        tmp_path,
+        "high.lisp",
+        fixed.replace(
+            "    (exe:perform (desig:an action (type moving-torso) (joint-angle :low)))\n", ""
+        ),
+    )
+    code, data = verify_json(plan2, capsys)
+    assert code == 1 and data["verdict"] == "unsafe"
+    cex = data["counterexamples"][0]
+    last = max(cex["actions"], key=int)
+    assert cex["actions"][last] == ["PlacingHeld(Right, TableA)"]
+    assert not any("Torso(Low)" == f for f in cex["initial_state"])
