@@ -213,3 +213,32 @@ def test_basket_demo_fixed_for_the_world_is_safe(tmp_path, capsys) -> None:
     last = max(cex["actions"], key=int)
     assert cex["actions"][last] == ["PlacingHeld(Right, TableA)"]
     assert not any("Torso(Low)" == f for f in cex["initial_state"])
+
+
+UNREAD_CLASS = """\
+(defpackage :occ (:use :cl :desig :exe))
+(in-package :occ)
+(defclass mine () ((x :initarg :x :reader x-of)))
+(defun main ()
+  (let ((own (make-instance 'mine :x 2))
+        (event (make-instance 'cpoe:object-attached-object :object-name :cup)))
+    (perform (an action (type left)))
+    (when (cram-occasions-events:on-event event)
+      (perform (an action (type right))))
+    (x-of own)))
+"""
+
+
+def test_make_instance_of_a_class_no_file_defines_is_external(tmp_path, capsys) -> None:
+    plan = write(tmp_path, "o.lisp", UNREAD_CLASS)
+    assert main(["check", str(plan)]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert f"{plan}:6:16: note: external function make-instance" in out
+    assert out[-1] == "supported: 1 of 1 functions expand, 0 errors, 0 warnings, 2 externals"
+    # the external's value flows into another external, whose answer splits the path:
+    # ending in room 1 or room 2 (Right) are both possible, so the goal is not Safe
+    code = main(["verify", str(plan), "--env", VAC_ENV, "--entry", "occ::main", "--json"])
+    data = json.loads(capsys.readouterr().out)
+    assert code == 1 and data["verdict"] == "unsafe"
+    outcomes = [s["outcome"] for c in data["counterexamples"] for s in c["path"]]
+    assert any(o.startswith("external cram-occasions-events:on-event") for o in outcomes)

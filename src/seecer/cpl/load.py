@@ -159,7 +159,10 @@ class _LenientExpander(Expander):
 
     def check_arity(self, head: Symbol, n: int, form: Form) -> None:
         name = head.name
-        if name in self.functions or name in BUILTINS or name in SPECIALS:
+        # MAKE-INSTANCE reaches here only for a class no file read defines (see
+        # seecer.cpl.clos): that class's constructor is an external like its other code
+        special = name in SPECIALS and name != "MAKE-INSTANCE"
+        if name in self.functions or name in BUILTINS or special:
             super().check_arity(head, n, form)
             return
         if name.rpartition("::")[2].startswith(MACRO_PREFIXES):
