@@ -242,3 +242,34 @@ def test_make_instance_of_a_class_no_file_defines_is_external(tmp_path, capsys) 
     assert code == 1 and data["verdict"] == "unsafe"
     outcomes = [s["outcome"] for c in data["counterexamples"] for s in c["path"]]
     assert any(o.startswith("external cram-occasions-events:on-event") for o in outcomes)
+
+
+WITH_FIELDS = """\
+(in-package :tut)
+(defun main ()
+  (with-fields (x (b (pose y)))
+      (progn (exe:perform (desig:an action (type left))) (roslisp:wait-for-message "/pose"))
+    (list x b)
+    (exe:perform (desig:an action (type right)))))
+(defun bad () (with-fields ((1 2)) msg nil))
+"""
+
+
+def test_with_fields_binds_message_fields_as_externals(tmp_path, capsys) -> None:
+    plan = write(tmp_path, "w.lisp", WITH_FIELDS)
+    assert main(["check", str(plan), "--entry", "tut::main"]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out == [
+        f"{plan}:7:29: warning: a with-fields spec is NAME, (VAR FIELD) or (VAR (FIELD ...))"
+        " (not reachable from the entry)",
+        f"{plan}:4:58: note: external function roslisp:wait-for-message",
+        f"{plan}:3:17: note: external function roslisp:msg-slot-value",
+        "supported: 1 of 2 functions expand, 0 errors, 1 warning, 2 externals",
+    ]
+    # the message is read once, before the body, which runs: Left, then Right (and the
+    # vacuum world's AllClean fails, since nothing is cleaned)
+    code = main(["verify", str(plan), "--env", VAC_ENV, "--entry", "tut::main", "--json"])
+    data = json.loads(capsys.readouterr().out)
+    assert code == 1 and data["verdict"] == "unsafe"
+    for cex in data["counterexamples"]:
+        assert [e for es in cex["happens"].values() for e in es] == ["Left()", "Right()"]

@@ -16,7 +16,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
-from seecer.cpl import clforms, clos, designators, macros, places, prelude  # noqa: F401
+from seecer.cpl import clforms, clos, designators, macros, places, prelude, roslisp  # noqa: F401
 from seecer.cpl import core as c
 from seecer.cpl.forms import Form, SList, Symbol, head_name
 from seecer.cpl.lispnatives import LispClass

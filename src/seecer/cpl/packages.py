@@ -103,7 +103,7 @@ MODELLED: dict[str, tuple[tuple[str, ...], frozenset[str], tuple[str, ...]]] = {
         ("COMMON-LISP", "CL-TRANSFORMS"),
     ),
     "CRAM-TF": ((), frozenset(), ("COMMON-LISP",)),
-    "ROSLISP": (("ROS",), frozenset(), ("COMMON-LISP",)),
+    "ROSLISP": (("ROS",), frozenset({"WITH-FIELDS"}), ("COMMON-LISP",)),
     "ROSLISP-UTILITIES": (("RUTILS",), frozenset(), ("COMMON-LISP",)),
     "CRAM-PROLOG": (("PROLOG",), frozenset({"DEF-FACT-GROUP", "<-"}), ("COMMON-LISP",)),
     "CRAM-BULLET-REASONING": (("BTR",), frozenset(), ("COMMON-LISP",)),
