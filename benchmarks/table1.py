@@ -82,7 +82,7 @@ def verify(plan: Path, env: Path, binding: Path, timeout: float | None, jobs: in
     start = time.perf_counter()
     program = load_plan(str(plan))
     dom = load_domain(str(env))
-    options = PlanOptions(timeout=timeout, jobs=jobs)
+    options = PlanOptions(timeout=timeout, jobs=jobs, first=True)  # the paper: --first
     result = PlanVerifier(program, dom, Binding.load(str(binding)), options).run()
     total = time.perf_counter() - start
     failing = sorted(

@@ -184,6 +184,7 @@ def _verify(args: argparse.Namespace) -> int:
         inputs=inputs,
         only=args.only or None,
         all=args.all,
+        first=args.first,
         max_steps=args.max_steps,
         max_paths=args.max_paths,
         max_depth=args.max_depth,
@@ -408,6 +409,12 @@ def build_parser() -> argparse.ArgumentParser:
         help="check only this property (repeatable)",
     )
     ver.add_argument("--all", action="store_true", help="collect every counterexample")
+    ver.add_argument(
+        "--first",
+        action="store_true",
+        help="stop at the first counterexample (default: go on until every property "
+        "that can fail has one)",
+    )
     _add_format(ver)
     ver.add_argument(
         "--max-steps", type=int, default=100_000, help="evaluation steps per path (default: 100000)"

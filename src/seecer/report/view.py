@@ -8,9 +8,10 @@ per counterexample (or, for `dec`, per model) a fluent-by-timepoint grid, the
 events, the decisions of the path and the plan lines of the actions.
 
 A property's status is never more optimistic than the search allows: `holds` only
-when the verdict is Safe (sequences: when the solver proved it), `fails` when a
-counterexample shows it, `unknown` otherwise (a plan search that stopped at a
-violation did not check the other properties on every path).
+when the verdict is Safe or the plan search checked every property on every path
+until it had a counterexample (sequences: when the solver proved it), `fails` when
+a counterexample shows it, `unknown` otherwise (a search that stopped at the first
+counterexample, `--first`, or was cut did not check the others on every path).
 """
 
 from __future__ import annotations
@@ -351,7 +352,7 @@ def _plan_statuses(result: Any) -> dict[str, str]:
     for name in [p.name for p in result.properties] + list(getattr(result, "builtins", [])):
         if name in failing:
             out[name] = "fails"
-        elif result.verdict.label == "safe":
+        elif result.verdict.label == "safe" or getattr(result, "searched_all", False):
             out[name] = "holds"
         else:
             out[name] = "unknown"

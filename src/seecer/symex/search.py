@@ -96,6 +96,9 @@ class PathRecord:
     end: PathEnd
     decisions: list[Decision]
     detail: Any = None
+    # The same path was run again after this record (a violation while other
+    # properties were still open): the record is part of one path, not a path.
+    continued: bool = False
 
 
 @dataclass
@@ -129,7 +132,7 @@ class Exploration:
     @property
     def paths(self) -> int:
         """Feasible paths explored (infeasible branches are not paths)."""
-        return sum(1 for r in self.records if r.end is not PathEnd.INFEASIBLE)
+        return sum(1 for r in self.records if r.end is not PathEnd.INFEASIBLE and not r.continued)
 
 
 def explore(
@@ -139,6 +142,8 @@ def explore(
     on_record: Callable[[Exploration, PathRecord], None] | None = None,
     root: Sequence[int] = (),
     split_at: int | None = None,
+    again: Callable[[PathRecord], bool] = lambda r: False,
+    start: Sequence[int] | None = None,
 ) -> Exploration:
     """Run every path depth-first; `stop_on(record)` ends the search early;
     `on_record` is told of every finished run (for progress displays).
@@ -148,10 +153,16 @@ def explore(
     `split_at`+1-th time is not followed: its subtree becomes a task in
     `Exploration.tasks`, in depth-first order, for another exploration; the
     records plus the tasks' explorations cover exactly the paths of the whole.
+
+    `again(record)` runs the record's path once more (its decisions as the
+    prefix) instead of moving on: a path that stopped at a violation is then
+    followed past it, to check the properties that are still open there. With
+    `start` (a path's choices), the search begins at that path and goes on
+    depth-first through the rest of the tree (the paths after it).
     """
     out = Exploration()
     floor = len(root)
-    prefix: list[int] = list(root)
+    prefix: list[int] = list(root) if start is None else list(start)
     budget = limits.budget or Budget(limits.timeout, limits.cancelled)
     while True:
         if out.paths >= limits.max_paths:
@@ -185,6 +196,10 @@ def explore(
             if not out.complete:
                 out.stop_reason = "stopped at the first counterexample"
             return out
+        if again(record):
+            record.continued = True
+            prefix = [d.chosen for d in decider.taken]
+            continue
         nxt = _backtrack(decider.taken, floor)
         if nxt is None:
             return out

@@ -195,7 +195,7 @@ def merge(
             out.runs += part.runs
             out.records.extend(part.records)
             if part.records and stops(part.records[-1]):
-                return _stopped(out, last_item and part.complete)
+                return stopped(out, last_item and part.complete)
             if not part.complete:
                 out.complete = False
                 out.stop_reason = part.stop_reason
@@ -204,7 +204,7 @@ def merge(
         else:
             out.records.append(item)
             if stops(item):
-                return _stopped(out, last_item and top.complete)
+                return stopped(out, last_item and top.complete)
     if not top.complete:
         out.complete = False
         out.stop_reason = top.stop_reason
@@ -212,7 +212,8 @@ def merge(
     return out
 
 
-def _stopped(out: Exploration, nothing_left: bool) -> Exploration:
+def stopped(out: Exploration, nothing_left: bool) -> Exploration:
+    """`out`, the search stopped at its last record (complete if nothing was left)."""
     out.complete = nothing_left
     if not nothing_left:
         out.stop_reason = "stopped at the first counterexample"

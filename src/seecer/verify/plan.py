@@ -56,7 +56,10 @@ class PlanOptions:
     entry: str = "main"
     inputs: dict[str, str] = field(default_factory=dict)
     only: list[str] | None = None
-    all: bool = False
+    all: bool = False  # collect every counterexample (each path stops at its violation)
+    # Stop at the first counterexample (the paper's Table 1); by default the search
+    # goes on until every property that can fail has a counterexample.
+    first: bool = False
     max_steps: int = 100_000
     max_paths: int = 10_000
     max_depth: int = 1000
@@ -143,6 +146,9 @@ class PlanResult:
     inconsistency: Any = None
     builtins: list[str] = field(default_factory=list)  # the built-in properties checked
     notes: list[str] = field(default_factory=list)  # paths that ended in an unchecked error
+    # Every property was checked on every path until it had a counterexample (the
+    # search was neither stopped early nor cut): a property without one holds.
+    searched_all: bool = False
 
     @property
     def paths(self) -> int:
@@ -170,6 +176,12 @@ class _Replay:
 
     def start(self) -> None:
         self.pos = 0
+
+    def forget_last(self) -> None:
+        """The last operation's check found a violation: the next run applies it
+        again (and checks it again) instead of reusing it as checked."""
+        if self.pos:
+            self.applied[self.pos - 1] = ("violated", self.pos)
 
     def op(self, key: tuple, apply, horizon_after: int | None = None) -> bool:
         """Apply an operation in a new scope, or reuse it from the previous run (False)."""
@@ -222,7 +234,10 @@ class PlanVerifier:
         self.returnval = dom.symbols.get("ReturnVal")
         self._safe_through = self.session.tmin
         self._viol_cache: dict[tuple, GF] = {}
-        self.slices = SafetySlices(self.session, self.safety)
+        self._slices: dict[frozenset, SafetySlices] = {}
+        # The properties without a counterexample yet (environment and built-in):
+        # the search checks only these, and stops when none is left (not with --all).
+        self.open: set[str] = {p.name or "?" for p in self.properties} | set(self.builtins)
         self._options_cache: dict[tuple, list] = {}
         self._perform_checks: dict[tuple, bool] = {}
         self._native_cache: dict = {}
@@ -324,18 +339,47 @@ class PlanVerifier:
         def stop(record: PathRecord) -> bool:
             if record.end is PathEnd.INCONSISTENT:
                 return True
-            return record.end is PathEnd.VIOLATED and not self.options.all
+            if record.end is not PathEnd.VIOLATED or self.options.all:
+                return False
+            return self.options.first or not self.open
+
+        self._stop = stop
 
         self._worker_stats = [0, 0.0, 0.0]  # solver calls, ground s, solve s in workers
         if self.options.jobs > 1 and parallel.can_fork():
             exploration = self._explore_split(limits, stop)
         else:
-            exploration = explore(self._run_path, limits, stop, self._progress_hook)
+            exploration = explore(
+                self._run_path, limits, stop, self._progress_hook, again=self._again
+            )
         return self._result(exploration, start)
+
+    def _shrinking(self) -> bool:
+        """Does the search drop a property once it has a counterexample (the default)?"""
+        return not self.options.all and not self.options.first
+
+    def _again(self, record: PathRecord) -> bool:
+        """Follow a violated path past its violation: the properties still open
+        must be checked on the rest of it too."""
+        return record.end is PathEnd.VIOLATED and self._shrinking() and bool(self.open)
+
+    def _failed(self, names: list[str]) -> None:
+        """Properties that now have a counterexample: later checks leave them out."""
+        if self._shrinking():
+            self.open.difference_update(names)
+
+    def _searched_all(self, ex: Exploration) -> bool:
+        """Was every property checked on every path until it had a counterexample?"""
+        if not ex.complete or ex.interrupted or self.reasons or self.options.first:
+            return False
+        if self.options.all and self.counterexamples:
+            return False  # each violated path stopped at its violation
+        return not _cut_reasons(ex) and not ex.count(PathEnd.UNKNOWN)
 
     def _result(self, exploration: Exploration, start: float) -> PlanResult:
         st = self.session.stats
         total = _time.perf_counter() - start
+        searched_all = self._searched_all(exploration)
         verdict = self._verdict(exploration)
         calls, ground, solve = getattr(self, "_worker_stats", (0, 0.0, 0.0))
         return PlanResult(
@@ -351,6 +395,7 @@ class PlanVerifier:
             self.inconsistency,
             list(self.builtins),
             _notes(exploration),
+            searched_all,
         )
 
     def _explore_split(self, limits: Limits, stop) -> Exploration:
@@ -362,34 +407,56 @@ class PlanVerifier:
         split_at = self.options.split_at
         if split_at is None:
             split_at = 4 + max(1, (jobs - 1).bit_length())
-        top = explore(self._run_path, limits, stop, self._progress_hook, split_at=split_at)
+        everything = set(self.open)
+        top = explore(
+            self._run_path,
+            limits,
+            stop,
+            self._progress_hook,
+            split_at=split_at,
+            again=self._again,
+        )
         if not top.tasks:
             return top
         st = self.session.stats
+        # Each task checks the properties the top had left open where it begins:
+        # a superset of what the sequential search has open there (see _merge_open).
+        open_at = {tuple(p): everything - _failing(top.records[:pos]) for pos, p in top.tasks}
 
         def run_task(prefix: list[int], deadline: float | None) -> tuple:
             self.counterexamples, self.reasons, self.inconsistency = [], [], None
+            self.open = set(open_at[tuple(prefix)])
             before = (st.solver_calls, st.ground_seconds, st.solve_seconds)
             left = None if deadline is None else max(0.0, deadline - _time.perf_counter())
             self.budget = Budget(left, parallel.cancelled)
             self.session.backend.budget = self.budget
             task_limits = Limits(limits.max_paths, left, parallel.cancelled, self.budget)
-            ex = explore(self._run_path, task_limits, stop, root=prefix)
+            ex = explore(self._run_path, task_limits, stop, root=prefix, again=self._again)
             for r in ex.records:
                 if r.end is PathEnd.DONE and not isinstance(r.detail, Aborted):
                     r.detail = None  # the concrete trace: not needed by the parent
             after = (st.solver_calls, st.ground_seconds, st.solve_seconds)
-            return ex, self.reasons, tuple(a - b for a, b in zip(after, before, strict=True))
+            delta = tuple(a - b for a, b in zip(after, before, strict=True))
+            return ex, self.reasons, delta, set(self.open)
 
         def stops(result: tuple) -> bool:
             records = result[0].records
-            return bool(records) and stop(records[-1])
+            if not records:
+                return False
+            last = records[-1]
+            if last.end is PathEnd.VIOLATED and self._shrinking():
+                return not result[3]  # the task's own open properties: none left
+            return stop(last)
 
         results = parallel.run_tasks([p for _, p in top.tasks], run_task, jobs, deadline, stops)
         used: list[int] = []
-        merged = parallel.merge(top, [r[0] if r else None for r in results], stop, used)
+        parts = [r[0] if r else None for r in results]
+        if self._shrinking():
+            merged = self._merge_open(top, parts, everything, limits, used)
+        else:
+            merged = parallel.merge(top, parts, stop, used)
         for k in used:
-            _ex, reasons, delta = results[k]  # type: ignore[misc]
+            _ex, reasons, delta, _open = results[k]  # type: ignore[misc]
             self.reasons.extend(reasons)
             for i, d in enumerate(delta):
                 self._worker_stats[i] += d
@@ -405,6 +472,80 @@ class PlanVerifier:
         if self.progress is not None:
             self.progress(merged.paths, 0, st.solver_calls + int(self._worker_stats[0]))
         return merged
+
+    def _merge_open(
+        self,
+        top: Exploration,
+        parts: list[Exploration | None],
+        everything: set[str],
+        limits: Limits,
+        used: list[int],
+    ) -> Exploration:
+        """The sequential search's exploration from the split one, when the search
+        drops a property once it has a counterexample.
+
+        The parts are walked in depth-first order with the properties the
+        sequential search would have open at each record. A part checked a
+        superset of them, so its records are those of the sequential search except
+        where it stopped a path at a violation of properties only (those already
+        failing earlier in depth-first order): the sequential search would have
+        gone on along that path. From there on, the search is finished here,
+        sequentially, from that path (the tasks after it are not used)."""
+        out = Exploration(runs=top.runs)
+        open_ = set(everything)
+        items: list[tuple[int, int, Any]] = [(pos, 1, k) for k, (pos, _) in enumerate(top.tasks)]
+        items += [(i, 0, r) for i, r in enumerate(top.records)]
+        items.sort(key=lambda x: (x[0], -x[1]))
+        for n, (_pos, is_task, item) in enumerate(items):
+            last_item = n == len(items) - 1
+            if is_task:
+                part = parts[item]
+                if part is None:
+                    out.complete, out.stop_reason = False, "a task was not run"
+                    return out
+                used.append(item)
+                out.runs += part.runs
+                records, done = part.records, part.complete
+            else:
+                records, done = [item], top.complete
+            for j, r in enumerate(records):
+                if r.end is PathEnd.VIOLATED:
+                    names = {v.property for v in r.detail.counterexample.violations}
+                    if not names & open_:
+                        return self._continue_from(out, r, open_, limits)
+                    open_ -= names
+                out.records.append(r)
+                final = r.end is PathEnd.INCONSISTENT or (r.end is PathEnd.VIOLATED and not open_)
+                if final:
+                    return parallel.stopped(out, last_item and done and j == len(records) - 1)
+            if is_task and not done:
+                out.complete, out.stop_reason = False, part.stop_reason
+                out.interrupted = part.interrupted
+                return out
+        if not top.complete:
+            out.complete, out.stop_reason = False, top.stop_reason
+            out.interrupted = top.interrupted
+        return out
+
+    def _continue_from(
+        self, out: Exploration, record: PathRecord, open_: set[str], limits: Limits
+    ) -> Exploration:
+        """`out` followed by the sequential search from `record`'s path on, here,
+        with the properties `open_` (see `_merge_open`)."""
+        self.open = set(open_)
+        left = Limits(max(0, limits.max_paths - out.paths), None, budget=self.budget)
+        rest = explore(
+            self._run_path,
+            left,
+            self._stop,
+            start=[d.chosen for d in record.decisions],
+            again=self._again,
+        )
+        out.records.extend(rest.records)
+        out.runs += rest.runs
+        out.complete, out.stop_reason = rest.complete, rest.stop_reason
+        out.interrupted, out.stopped_at = rest.interrupted, rest.stopped_at
+        return out
 
     def _verdict(self, ex: Exploration) -> Verdict:
         if self.counterexamples:
@@ -464,7 +605,11 @@ class PlanVerifier:
                 if trace.failure is not None:
                     text = _failure_text(trace.failure, interp.failure_span(trace.failure))
                     aborted = Aborted(NO_UNCAUGHT_FAILURE, text)
-            if aborted is not None and aborted.builtin in self.builtins:
+            if (
+                aborted is not None
+                and aborted.builtin in self.builtins
+                and self._is_open(aborted.builtin)
+            ):
                 self._builtin_violation(aborted.builtin, aborted.text, decider.taken)
             self._check(self.goals, "goal", decider.taken)
             self._ensure_consistent()
@@ -492,6 +637,7 @@ class PlanVerifier:
         true = s.backend.true_vars()
         model = s.model()
         violation = Violation(name, "built-in", {}, s.horizon, None, detail=detail)
+        self._failed([name])
         cx = PlanCounterexample(
             Counterexample(model, [violation]),
             self._inputs_text(model, taken),
@@ -695,26 +841,30 @@ class PlanVerifier:
         grounds only the last timepoints' slices: O(1) per timepoint."""
         s = self.session
         h = s.horizon
+        names = frozenset(p.name or "?" for p in props)
         if kind != "safety":
-            key = ("to refute", kind, h)
+            key = ("to refute", kind, h, names)
             g = self._viol_cache.get(key)
             if g is None:
                 g = mk_or(_disjuncts(self._violation(p) for p in props))
                 self._viol_cache[key] = g
             return g
         incremental = self._safe_through == h - 1 and h > s.tmin and s.grows_from(h - 1)
-        key = ("to refute", kind, h, incremental)
+        key = ("to refute", kind, h, incremental, names)
         g = self._viol_cache.get(key)
         if g is not None:
             return g
+        slices = self._slices.get(names)
+        if slices is None:  # one per set of properties checked (the set only shrinks)
+            slices = self._slices[names] = SafetySlices(s, props)
         instances = None
         if incremental:
             try:
-                instances = self.slices.new_instances()
+                instances = slices.new_instances()
             except KeyError:  # h-1 was not ground here (a worker that replayed it)
                 instances = None
         if instances is None:
-            instances = self.slices.instances()
+            instances = slices.instances()
         g = self._viol_cache[key] = mk_or(instances)
         return g
 
@@ -726,7 +876,11 @@ class PlanVerifier:
             self._viol_cache[key] = g
         return g
 
+    def _is_open(self, name: str | None) -> bool:
+        return (name or "?") in self.open or not self._shrinking()
+
     def _check(self, props: list[Sentence], kind: str, taken) -> None:
+        props = [p for p in props if self._is_open(p.name)]
         if not props:
             return
         self.replay.sync()
@@ -740,6 +894,8 @@ class PlanVerifier:
             raise _Stop(PathEnd.UNKNOWN)
         if not result:
             return
+        if kind == "safety":
+            self.replay.forget_last()  # not checked for the properties still open
         true = s.backend.true_vars()
         model = s.model()  # read before grounding more: new clauses void the model
         viols = {p.name: self._violation(p) for p in props}  # which properties fail
@@ -758,6 +914,7 @@ class PlanVerifier:
             {t: list(spans) for t, spans in self.action_spans.items() if t in self.actions},
         )
         self.counterexamples.append(cx)
+        self._failed([v.property for v in violations])
         raise _Stop(PathEnd.VIOLATED, cx)
 
     def _actions_text(self, true=None) -> dict[int, list[str]]:
@@ -1009,6 +1166,16 @@ def _selected(dom: Domain, options: PlanOptions) -> tuple[list[Sentence], list[s
     props = select_properties(dom, others) if others or not named else []
     builtins = [] if options.allow_failure else [n for n in BUILTINS if n in named]
     return props, builtins
+
+
+def _failing(records: list[PathRecord]) -> set[str]:
+    """The properties the violated records show failing."""
+    return {
+        v.property
+        for r in records
+        if r.end is PathEnd.VIOLATED
+        for v in r.detail.counterexample.violations
+    }
 
 
 def _notes(ex: Exploration) -> list[str]:
