@@ -93,7 +93,7 @@ def test_verify_plan_limits_give_unknown() -> None:
 def test_verify_plan_finds_the_binding_beside_the_environment() -> None:
     r = seecer.verify_plan(SUPER / "shopping_demo_mod2.lisp", SUPER / "shopping.e")
     assert r.verdict is Verdict.UNSAFE
-    assert r.failing == ["NoError", "IntendedEffects"]  # in file order
+    assert r.failing == ["NoError", "IntendedEffects", "AllOnTable"]  # in file order
 
 
 def test_an_inconsistency_is_an_error_without_python_reprs(tmp_path: Path) -> None:

@@ -67,9 +67,9 @@ def test_shared_keys_agree_with_the_old_ones(capsys, monkeypatch) -> None:
     assert v["seconds"] == v["time_s"] and v["deprecated"] == {"time_s": "seconds"}
     assert [(p["name"], p["status"], p["location"]) for p in v["properties"]] == [
         ("AllClean", "fails", "examples/vacuum/vacuum.e:41:1"),
-        ("NoCleanWhenClean", "unknown", "examples/vacuum/vacuum.e:43:1"),
-        ("NoRuntimeError", "unknown", ""),
-        ("NoUncaughtFailure", "unknown", ""),
+        ("NoCleanWhenClean", "holds", "examples/vacuum/vacuum.e:43:1"),
+        ("NoRuntimeError", "holds", ""),
+        ("NoUncaughtFailure", "holds", ""),
     ]
     assert v["counterexamples"][0]["action_locations"]["2"] == [
         "examples/vacuum/vacuum_mutant_no_second_clean.lisp:7:5"

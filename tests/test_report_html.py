@@ -66,14 +66,15 @@ def assert_self_contained(text: str) -> None:
 
 def test_verify_unsafe_report(tmp_path: Path, capsys) -> None:
     plan = VAC / "vacuum_mutant_no_second_clean.lisp"
-    code, text = run_html(tmp_path, "verify", str(plan), "--env", str(VAC / "vacuum_plan.e"))
+    env = str(VAC / "vacuum_plan.e")
+    code, text = run_html(tmp_path, "verify", str(plan), "--env", env, "--first")
     assert code == 1
     assert "Unsafe: a property can fail: AllClean" in capsys.readouterr().out  # text kept
     assert_self_contained(text)
     p = parse(text)
     assert p.find("span", id="verdict")[0]["data-verdict"] == "unsafe"
     rows = {a["data-property"]: a["data-status"] for a in p.find("tr", cls="prop")}
-    # The search stopped at AllClean's counterexample: NoCleanWhenClean is not proved.
+    # --first stopped at AllClean's counterexample: NoCleanWhenClean is not proved.
     assert rows == {
         "AllClean": "fails",
         "NoCleanWhenClean": "unknown",
@@ -98,6 +99,16 @@ def test_verify_unsafe_report(tmp_path: Path, capsys) -> None:
     decided = p.find("span", cls="decided")
     assert [a["data-line"] for a in decided] == ["6"]
     assert "ReturnVal at 2: true" in text
+    # Without --first the search goes on and completes: the others hold
+    # (`--only NoCleanWhenClean` on this plan is Safe).
+    code, text = run_html(tmp_path, "verify", str(plan), "--env", env)
+    rows = {a["data-property"]: a["data-status"] for a in parse(text).find("tr", cls="prop")}
+    assert rows == {
+        "AllClean": "fails",
+        "NoCleanWhenClean": "holds",
+        "NoRuntimeError": "holds",
+        "NoUncaughtFailure": "holds",
+    }
 
 
 def test_verify_safe_report_has_the_path_tree(tmp_path: Path) -> None:

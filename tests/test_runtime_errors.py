@@ -162,9 +162,15 @@ def test_failure_inside_a_merged_branch_is_settled_where_it_ends(capsys, tmp_pat
     code, data = verify(capsys, plan, env)
     assert (code, data["verdict"], data["paths"]) == (0, "safe", 1)
     plan, env = write(tmp_path, PLANS["merged-error"][0])
-    code, data = verify(capsys, plan, env)
+    code, data = verify(capsys, plan, env, "--first")
     assert (code, data["verdict"], data["paths"]) == (1, "unsafe", 1)
     assert "Target(B)" in data["counterexample"]["initial_state"]
+    # Without --first the failing path is followed past the error for the other
+    # properties (2 paths, as with --allow-failure), and no note calls it unchecked.
+    code, data = verify(capsys, plan, env)
+    assert (code, data["verdict"], data["paths"], data["notes"]) == (1, "unsafe", 2, [])
+    statuses = {p["name"]: p["status"] for p in data["properties"]}
+    assert statuses == {"Fine": "holds", "NoRuntimeError": "fails", "NoUncaughtFailure": "holds"}
 
 
 def test_uncaught_failure_is_located(capsys, tmp_path: Path) -> None:

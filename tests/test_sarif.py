@@ -62,7 +62,9 @@ def test_verify_supermarket_mutant_lands_on_the_perform(capsys) -> None:
     code, log = sarif(capsys, "verify", str(plan), "--env", str(SUPER / "shopping.e"))
     assert code == 1
     results = {r["ruleId"]: r for r in log["runs"][0]["results"]}
-    assert sorted(results) == ["IntendedEffects", "NoError"]
+    # Every property that can fail (AllOnTable too: the search goes on past the
+    # first counterexample; `seecer sequence` confirms its actions break it).
+    assert sorted(results) == ["AllOnTable", "IntendedEffects", "NoError"]
     lines = plan.read_text().splitlines()
     for r in results.values():
         uri, line = where(r["locations"][0])

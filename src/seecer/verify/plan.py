@@ -394,7 +394,7 @@ class PlanVerifier:
             total,
             self.inconsistency,
             list(self.builtins),
-            _notes(exploration),
+            _notes(exploration, self.builtins),
             searched_all,
         )
 
@@ -1178,12 +1178,14 @@ def _failing(records: list[PathRecord]) -> set[str]:
     }
 
 
-def _notes(ex: Exploration) -> list[str]:
+def _notes(ex: Exploration, checked: list[str]) -> list[str]:
     """Paths that ended in a run-time error or an uncaught failure nobody checked:
-    not a verdict, but the user should know the plan aborts there."""
+    not a verdict, but the user should know the plan aborts there. (A path run
+    again past a built-in's counterexample ends there too: that one is checked.)"""
     ended: dict[str, list[Aborted]] = {}
     for r in ex.records:
-        if r.end is PathEnd.DONE and isinstance(r.detail, Aborted):
+        aborted = r.detail if isinstance(r.detail, Aborted) else None
+        if r.end is PathEnd.DONE and aborted is not None and aborted.builtin not in checked:
             ended.setdefault(r.detail.builtin, []).append(r.detail)
     out = []
     for builtin, items in ended.items():
