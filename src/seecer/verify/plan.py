@@ -238,6 +238,7 @@ class PlanVerifier:
         # The properties without a counterexample yet (environment and built-in):
         # the search checks only these, and stops when none is left (not with --all).
         self.open: set[str] = {p.name or "?" for p in self.properties} | set(self.builtins)
+        self._closed = False  # the last violation closed a property still open
         self._options_cache: dict[tuple, list] = {}
         self._perform_checks: dict[tuple, bool] = {}
         self._native_cache: dict = {}
@@ -361,11 +362,19 @@ class PlanVerifier:
     def _again(self, record: PathRecord) -> bool:
         """Follow a violated path past its violation: the properties still open
         must be checked on the rest of it too."""
-        return record.end is PathEnd.VIOLATED and self._shrinking() and bool(self.open)
+        if record.end is not PathEnd.VIOLATED or not self._shrinking() or not self.open:
+            return False
+        closed, self._closed = self._closed, False
+        if not closed:  # no progress (cannot happen: checks ask only open properties)
+            note = "a violated path was not followed past its violation"
+            if note not in self.reasons:
+                self.reasons.append(note)  # so no property is shown to hold
+        return closed
 
     def _failed(self, names: list[str]) -> None:
         """Properties that now have a counterexample: later checks leave them out."""
         if self._shrinking():
+            self._closed = bool(self.open.intersection(names))
             self.open.difference_update(names)
 
     def _searched_all(self, ex: Exploration) -> bool:
