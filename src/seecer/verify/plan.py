@@ -56,7 +56,10 @@ class PlanOptions:
     entry: str = "main"
     inputs: dict[str, str] = field(default_factory=dict)
     only: list[str] | None = None
-    all: bool = False
+    all: bool = False  # collect every counterexample (each path stops at its violation)
+    # Stop at the first counterexample (the paper's Table 1); by default the search
+    # goes on until every property that can fail has a counterexample.
+    first: bool = False
     max_steps: int = 100_000
     max_paths: int = 10_000
     max_depth: int = 1000
@@ -143,6 +146,9 @@ class PlanResult:
     inconsistency: Any = None
     builtins: list[str] = field(default_factory=list)  # the built-in properties checked
     notes: list[str] = field(default_factory=list)  # paths that ended in an unchecked error
+    # Every property was checked on every path until it had a counterexample (the
+    # search was neither stopped early nor cut): a property without one holds.
+    searched_all: bool = False
 
     @property
     def paths(self) -> int:
@@ -170,6 +176,12 @@ class _Replay:
 
     def start(self) -> None:
         self.pos = 0
+
+    def forget_last(self) -> None:
+        """The last operation's check found a violation: the next run applies it
+        again (and checks it again) instead of reusing it as checked."""
+        if self.pos:
+            self.applied[self.pos - 1] = ("violated", self.pos)
 
     def op(self, key: tuple, apply, horizon_after: int | None = None) -> bool:
         """Apply an operation in a new scope, or reuse it from the previous run (False)."""
@@ -222,7 +234,11 @@ class PlanVerifier:
         self.returnval = dom.symbols.get("ReturnVal")
         self._safe_through = self.session.tmin
         self._viol_cache: dict[tuple, GF] = {}
-        self.slices = SafetySlices(self.session, self.safety)
+        self._slices: dict[frozenset, SafetySlices] = {}
+        # The properties without a counterexample yet (environment and built-in):
+        # the search checks only these, and stops when none is left (not with --all).
+        self.open: set[str] = {p.name or "?" for p in self.properties} | set(self.builtins)
+        self._closed = False  # the last violation closed a property still open
         self._options_cache: dict[tuple, list] = {}
         self._perform_checks: dict[tuple, bool] = {}
         self._native_cache: dict = {}
@@ -324,21 +340,58 @@ class PlanVerifier:
         except Interrupted as stop:
             return self._result(mark_interrupted(Exploration(), stop.reason, None), start)
         except _Stop as stop:  # a safety property fails at timepoint 0, whatever the plan does
-            return self._result(Exploration([PathRecord(stop.end, [], stop.detail)]), start)
+            # No path was run: the other properties are not checked (never shown to hold).
+            cut = Exploration([PathRecord(stop.end, [], stop.detail)], complete=False)
+            cut.stop_reason = "stopped at a safety violation at timepoint 0, before any action"
+            return self._result(cut, start)
 
-        stop = self.stops
+        stop = self._stop = self.stops
+
         self._worker_stats = [0, 0.0, 0.0]  # solver calls, ground s, solve s in workers
         if self.explorer is not None:
             exploration = self.explorer(self, limits, stop)
         elif self.options.jobs > 1 and parallel.can_fork():
             exploration = self._explore_split(limits, stop)
         else:
-            exploration = explore(self._run_path, limits, stop, self._progress_hook)
+            exploration = explore(
+                self._run_path, limits, stop, self._progress_hook, again=self._again
+            )
         return self._result(exploration, start)
+
+    def _shrinking(self) -> bool:
+        """Does the search drop a property once it has a counterexample (the default)?"""
+        return not self.options.all and not self.options.first
+
+    def _again(self, record: PathRecord) -> bool:
+        """Follow a violated path past its violation: the properties still open
+        must be checked on the rest of it too."""
+        if record.end is not PathEnd.VIOLATED or not self._shrinking() or not self.open:
+            return False
+        closed, self._closed = self._closed, False
+        if not closed:  # no progress (cannot happen: checks ask only open properties)
+            note = "a violated path was not followed past its violation"
+            if note not in self.reasons:
+                self.reasons.append(note)  # so no property is shown to hold
+        return closed
+
+    def _failed(self, names: list[str]) -> None:
+        """Properties that now have a counterexample: later checks leave them out."""
+        if self._shrinking():
+            self._closed = bool(self.open.intersection(names))
+            self.open.difference_update(names)
+
+    def _searched_all(self, ex: Exploration) -> bool:
+        """Was every property checked on every path until it had a counterexample?"""
+        if not ex.complete or ex.interrupted or self.reasons or self.options.first:
+            return False
+        if self.options.all and self.counterexamples:
+            return False  # each violated path stopped at its violation
+        return not _cut_reasons(ex) and not ex.count(PathEnd.UNKNOWN)
 
     def _result(self, exploration: Exploration, start: float) -> PlanResult:
         st = self.session.stats
         total = _time.perf_counter() - start
+        searched_all = self._searched_all(exploration)
         verdict = self._verdict(exploration)
         calls, ground, solve = getattr(self, "_worker_stats", (0, 0.0, 0.0))
         return PlanResult(
@@ -353,7 +406,8 @@ class PlanVerifier:
             total,
             self.inconsistency,
             list(self.builtins),
-            _notes(exploration),
+            _notes(exploration, self.builtins),
+            searched_all,
         )
 
     def _explore_split(self, limits: Limits, stop) -> Exploration:
@@ -365,43 +419,79 @@ class PlanVerifier:
         split_at = self.options.split_at
         if split_at is None:
             split_at = 4 + max(1, (jobs - 1).bit_length())
-        top = explore(self._run_path, limits, stop, self._progress_hook, split_at=split_at)
+        everything = set(self.open)
+        top = explore(
+            self._run_path,
+            limits,
+            stop,
+            self._progress_hook,
+            split_at=split_at,
+            again=self._again,
+        )
         if not top.tasks:
             return top
+        st = self.session.stats
+        # Each task checks the properties the top had left open where it begins:
+        # a superset of what the sequential search has open there (see _merge_open).
+        open_at = {tuple(p): everything - _failing(top.records[:pos]) for pos, p in top.tasks}
 
         def run_task(prefix: list[int], deadline: float | None) -> tuple:
+            self.counterexamples, self.reasons, self.inconsistency = [], [], None
+            self.open = set(open_at[tuple(prefix)])
+            before = (st.solver_calls, st.ground_seconds, st.solve_seconds)
             left = None if deadline is None else max(0.0, deadline - _time.perf_counter())
-            return self.run_subtree(prefix, Limits(limits.max_paths, left, parallel.cancelled))
+            self.budget = Budget(left, parallel.cancelled)
+            self.session.backend.budget = self.budget
+            task_limits = Limits(limits.max_paths, left, parallel.cancelled, self.budget)
+            ex = explore(self._run_path, task_limits, stop, root=prefix, again=self._again)
+            for r in ex.records:
+                if r.end is PathEnd.DONE and not isinstance(r.detail, Aborted):
+                    r.detail = None  # the concrete trace: not needed by the parent
+            after = (st.solver_calls, st.ground_seconds, st.solve_seconds)
+            delta = tuple(a - b for a, b in zip(after, before, strict=True))
+            return ex, self.reasons, delta, set(self.open)
 
         def stops(result: tuple) -> bool:
             records = result[0].records
-            return bool(records) and stop(records[-1])
+            if not records:
+                return False
+            last = records[-1]
+            if last.end is PathEnd.VIOLATED and self._shrinking():
+                return not result[3]  # the task's own open properties: none left
+            return stop(last)
 
         results = parallel.run_tasks([p for _, p in top.tasks], run_task, jobs, deadline, stops)
         used: list[int] = []
-        merged = parallel.merge(top, [r[0] if r else None for r in results], stop, used)
+        parts = [r[0] if r else None for r in results]
+        if self._shrinking():
+            merged = self._merge_open(top, parts, everything, limits, used)
+        else:
+            merged = parallel.merge(top, parts, stop, used)
         return self.adopt(merged, [results[k] for k in used], limits)  # type: ignore[misc]
 
     def stops(self, record: PathRecord) -> bool:
-        """Does the search end with this path (an inconsistency; a counterexample
-        unless --all)?"""
+        """Does the search end with this path? At an inconsistency; at a
+        counterexample with --first, or once every property has one (never with
+        --all, which collects them all)."""
         if record.end is PathEnd.INCONSISTENT:
             return True
-        return record.end is PathEnd.VIOLATED and not self.options.all
+        if record.end is not PathEnd.VIOLATED or self.options.all:
+            return False
+        return self.options.first or not self.open
 
     def run_subtree(self, prefix: list[int], limits: Limits) -> tuple:
-        """One task of a split search: the paths below `prefix`, depth-first.
-
-        Returns the exploration (concrete traces dropped: the parent does not need
-        them), the reasons for Unknown met, and the (solver calls, grounding s,
-        solving s) it took, for `adopt` to merge."""
+        """One task of a search split by an outside explorer (`--cluster`, which runs
+        with `first`: the open properties never shrink): the paths below `prefix`,
+        depth-first. Returns the exploration (concrete traces dropped), the reasons
+        for Unknown met, and the (solver calls, grounding s, solving s) it took, for
+        `adopt` to merge."""
         st = self.session.stats
         self.counterexamples, self.reasons, self.inconsistency = [], [], None
         before = (st.solver_calls, st.ground_seconds, st.solve_seconds)
         self.budget = Budget(limits.timeout, limits.cancelled)
         self.session.backend.budget = self.budget
         limits = replace(limits, budget=self.budget)
-        ex = explore(self._run_path, limits, self.stops, root=prefix)
+        ex = explore(self._run_path, limits, self.stops, root=prefix, again=self._again)
         for r in ex.records:
             if r.end is PathEnd.DONE and not isinstance(r.detail, Aborted):
                 r.detail = None  # the concrete trace (a built-in's abort is kept)
@@ -410,9 +500,11 @@ class PlanVerifier:
 
     def adopt(self, merged: Exploration, used: list[tuple], limits: Limits) -> Exploration:
         """Take a merged split search as this run's: the reasons and costs of the
-        tasks that took part (`used`: `run_subtree` results), the counterexamples
-        and the inconsistency of the merged records, and the path limit."""
-        for _ex, reasons, delta in used:
+        tasks that took part (`used`: their results, each starting with the
+        exploration, the reasons and the costs), the counterexamples and the
+        inconsistency of the merged records, and the path limit."""
+        for part in used:
+            reasons, delta = part[1], part[2]
             self.reasons.extend(reasons)
             for i, d in enumerate(delta):
                 self._worker_stats[i] += d
@@ -429,6 +521,80 @@ class PlanVerifier:
             calls = self.session.stats.solver_calls + int(self._worker_stats[0])
             self.progress(merged.paths, 0, calls)
         return merged
+
+    def _merge_open(
+        self,
+        top: Exploration,
+        parts: list[Exploration | None],
+        everything: set[str],
+        limits: Limits,
+        used: list[int],
+    ) -> Exploration:
+        """The sequential search's exploration from the split one, when the search
+        drops a property once it has a counterexample.
+
+        The parts are walked in depth-first order with the properties the
+        sequential search would have open at each record. A part checked a
+        superset of them, so its records are those of the sequential search except
+        where it stopped a path at a violation of properties only (those already
+        failing earlier in depth-first order): the sequential search would have
+        gone on along that path. From there on, the search is finished here,
+        sequentially, from that path (the tasks after it are not used)."""
+        out = Exploration(runs=top.runs)
+        open_ = set(everything)
+        items: list[tuple[int, int, Any]] = [(pos, 1, k) for k, (pos, _) in enumerate(top.tasks)]
+        items += [(i, 0, r) for i, r in enumerate(top.records)]
+        items.sort(key=lambda x: (x[0], -x[1]))
+        for n, (_pos, is_task, item) in enumerate(items):
+            last_item = n == len(items) - 1
+            if is_task:
+                part = parts[item]
+                if part is None:
+                    out.complete, out.stop_reason = False, "a task was not run"
+                    return out
+                used.append(item)
+                out.runs += part.runs
+                records, done = part.records, part.complete
+            else:
+                records, done = [item], top.complete
+            for j, r in enumerate(records):
+                if r.end is PathEnd.VIOLATED:
+                    names = {v.property for v in r.detail.counterexample.violations}
+                    if not names & open_:
+                        return self._continue_from(out, r, open_, limits)
+                    open_ -= names
+                out.records.append(r)
+                final = r.end is PathEnd.INCONSISTENT or (r.end is PathEnd.VIOLATED and not open_)
+                if final:
+                    return parallel.stopped(out, last_item and done and j == len(records) - 1)
+            if is_task and not done:
+                out.complete, out.stop_reason = False, part.stop_reason
+                out.interrupted = part.interrupted
+                return out
+        if not top.complete:
+            out.complete, out.stop_reason = False, top.stop_reason
+            out.interrupted = top.interrupted
+        return out
+
+    def _continue_from(
+        self, out: Exploration, record: PathRecord, open_: set[str], limits: Limits
+    ) -> Exploration:
+        """`out` followed by the sequential search from `record`'s path on, here,
+        with the properties `open_` (see `_merge_open`)."""
+        self.open = set(open_)
+        left = Limits(max(0, limits.max_paths - out.paths), None, budget=self.budget)
+        rest = explore(
+            self._run_path,
+            left,
+            self._stop,
+            start=[d.chosen for d in record.decisions],
+            again=self._again,
+        )
+        out.records.extend(rest.records)
+        out.runs += rest.runs
+        out.complete, out.stop_reason = rest.complete, rest.stop_reason
+        out.interrupted, out.stopped_at = rest.interrupted, rest.stopped_at
+        return out
 
     def _verdict(self, ex: Exploration) -> Verdict:
         if self.counterexamples:
@@ -493,7 +659,11 @@ class PlanVerifier:
                 if trace.failure is not None:
                     text = _failure_text(trace.failure, interp.failure_span(trace.failure))
                     aborted = Aborted(NO_UNCAUGHT_FAILURE, text)
-            if aborted is not None and aborted.builtin in self.builtins:
+            if (
+                aborted is not None
+                and aborted.builtin in self.builtins
+                and self._is_open(aborted.builtin)
+            ):
                 self._builtin_violation(aborted.builtin, aborted.text, decider.taken)
             self._check(self.goals, "goal", decider.taken)
             self._ensure_consistent()
@@ -521,6 +691,7 @@ class PlanVerifier:
         true = s.backend.true_vars()
         model = s.model()
         violation = Violation(name, "built-in", {}, s.horizon, None, detail=detail)
+        self._failed([name])
         cx = PlanCounterexample(
             Counterexample(model, [violation]),
             self._inputs_text(model, taken),
@@ -724,26 +895,30 @@ class PlanVerifier:
         grounds only the last timepoints' slices: O(1) per timepoint."""
         s = self.session
         h = s.horizon
+        names = frozenset(p.name or "?" for p in props)
         if kind != "safety":
-            key = ("to refute", kind, h)
+            key = ("to refute", kind, h, names)
             g = self._viol_cache.get(key)
             if g is None:
                 g = mk_or(_disjuncts(self._violation(p) for p in props))
                 self._viol_cache[key] = g
             return g
         incremental = self._safe_through == h - 1 and h > s.tmin and s.grows_from(h - 1)
-        key = ("to refute", kind, h, incremental)
+        key = ("to refute", kind, h, incremental, names)
         g = self._viol_cache.get(key)
         if g is not None:
             return g
+        slices = self._slices.get(names)
+        if slices is None:  # one per set of properties checked (the set only shrinks)
+            slices = self._slices[names] = SafetySlices(s, props)
         instances = None
         if incremental:
             try:
-                instances = self.slices.new_instances()
+                instances = slices.new_instances()
             except KeyError:  # h-1 was not ground here (a worker that replayed it)
                 instances = None
         if instances is None:
-            instances = self.slices.instances()
+            instances = slices.instances()
         g = self._viol_cache[key] = mk_or(instances)
         return g
 
@@ -755,7 +930,11 @@ class PlanVerifier:
             self._viol_cache[key] = g
         return g
 
+    def _is_open(self, name: str | None) -> bool:
+        return (name or "?") in self.open or not self._shrinking()
+
     def _check(self, props: list[Sentence], kind: str, taken) -> None:
+        props = [p for p in props if self._is_open(p.name)]
         if not props:
             return
         self.replay.sync()
@@ -769,6 +948,8 @@ class PlanVerifier:
             raise _Stop(PathEnd.UNKNOWN)
         if not result:
             return
+        if kind == "safety":
+            self.replay.forget_last()  # not checked for the properties still open
         true = s.backend.true_vars()
         model = s.model()  # read before grounding more: new clauses void the model
         viols = {p.name: self._violation(p) for p in props}  # which properties fail
@@ -787,6 +968,7 @@ class PlanVerifier:
             {t: list(spans) for t, spans in self.action_spans.items() if t in self.actions},
         )
         self.counterexamples.append(cx)
+        self._failed([v.property for v in violations])
         raise _Stop(PathEnd.VIOLATED, cx)
 
     def _actions_text(self, true=None) -> dict[int, list[str]]:
@@ -1040,12 +1222,24 @@ def _selected(dom: Domain, options: PlanOptions) -> tuple[list[Sentence], list[s
     return props, builtins
 
 
-def _notes(ex: Exploration) -> list[str]:
+def _failing(records: list[PathRecord]) -> set[str]:
+    """The properties the violated records show failing."""
+    return {
+        v.property
+        for r in records
+        if r.end is PathEnd.VIOLATED
+        for v in r.detail.counterexample.violations
+    }
+
+
+def _notes(ex: Exploration, checked: list[str]) -> list[str]:
     """Paths that ended in a run-time error or an uncaught failure nobody checked:
-    not a verdict, but the user should know the plan aborts there."""
+    not a verdict, but the user should know the plan aborts there. (A path run
+    again past a built-in's counterexample ends there too: that one is checked.)"""
     ended: dict[str, list[Aborted]] = {}
     for r in ex.records:
-        if r.end is PathEnd.DONE and isinstance(r.detail, Aborted):
+        aborted = r.detail if isinstance(r.detail, Aborted) else None
+        if r.end is PathEnd.DONE and aborted is not None and aborted.builtin not in checked:
             ended.setdefault(r.detail.builtin, []).append(r.detail)
     out = []
     for builtin, items in ended.items():
