@@ -136,6 +136,7 @@ def _verifier(plan: Path, env: Path, **opts):
 
     binding = env.parent / "binding.toml"
     bpath = str(binding) if binding.exists() else None
+    opts.setdefault("first", not opts.get("all", False))  # the cluster runs as --first
     options = PlanOptions(**opts)
     dom = load_domain(str(env))
     verifier = PlanVerifier(
@@ -356,7 +357,7 @@ def _free_port() -> int:
 
 def test_cli_on_a_running_scheduler(client, capsys) -> None:
     args = [str(VAC / "vacuum_mutant_no_second_clean.lisp"), "--env", str(VAC / "vacuum_plan.e")]
-    assert main(["verify", *args, "--json"]) == 1
+    assert main(["verify", *args, "--json", "--first"]) == 1  # --cluster runs as --first
     sequential = json.loads(capsys.readouterr().out)
     address = client.scheduler.address
     assert address.startswith("tcp://127.0.0.1:")

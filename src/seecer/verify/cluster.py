@@ -200,7 +200,10 @@ def job_for(
         files.append((name, Path(name).read_text(encoding="utf-8")))
     # jobs: one process per worker; started: the client's clock, not a worker's (the
     # run's one deadline is kept by the client, see `verify`)
-    options = replace(options, jobs=1, split_at=None, started=None)
+    # first: tasks are merged as the first-counterexample search (see `verify`)
+    options = replace(
+        options, jobs=1, split_at=None, started=None, first=options.first or not options.all
+    )
     digest = hashlib.sha256()
     for part in (os.getcwd(), *plans, env, binding or "", *include, repr(options), repr(reading)):
         digest.update(part.encode() + b"\0")

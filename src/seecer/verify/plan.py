@@ -349,6 +349,9 @@ class PlanVerifier:
 
         self._worker_stats = [0, 0.0, 0.0]  # solver calls, ground s, solve s in workers
         if self.explorer is not None:
+            # an outside explorer (--cluster) merges its tasks as --first does
+            if not self.options.all:
+                self.options = replace(self.options, first=True)
             exploration = self.explorer(self, limits, stop)
         elif self.options.jobs > 1 and parallel.can_fork():
             exploration = self._explore_split(limits, stop)
