@@ -15,7 +15,6 @@ from __future__ import annotations
 import importlib.util
 import json
 import os
-import random
 import signal
 import socket
 import sys
@@ -26,9 +25,10 @@ from pathlib import Path
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from test_symex_search import _signature, _tree_runner  # one random-tree oracle
 
 from seecer.cli import main
-from seecer.symex.search import Decider, Decision, Limits, PathEnd, explore, untried
+from seecer.symex.search import Decision, Limits, PathEnd, explore, untried
 from seecer.verify import cluster
 from seecer.verify.parallel import merge_tree
 from seecer.verify.sequence import Verdict
@@ -38,29 +38,6 @@ VAC = ROOT / "examples" / "vacuum"
 SUPER = ROOT / "examples" / "supermarket"
 
 # ---------------------------------------------------------------- splitting, no Dask
-
-
-def _tree_runner(seed: int, violated_at: int | None):
-    """A run_path over a random tree (as in test_symex_search)."""
-
-    def run(decider: Decider):
-        path: list[int] = []
-        for depth in range(6):
-            rng = random.Random(hash((seed, tuple(path))))
-            n = rng.choice([1, 1, 2, 2, 3])
-            if rng.random() < 0.15 and depth > 0:
-                break
-            path.append(decider.choose(f"d{depth}", list(range(n)), lambda o: True))
-        leaf = sum((i + 1) * 7**k for k, i in enumerate(path)) % 23
-        if violated_at is not None and leaf == violated_at:
-            return PathEnd.VIOLATED, tuple(path)
-        return PathEnd.DONE, tuple(path)
-
-    return run
-
-
-def _signature(ex) -> list[tuple]:
-    return [(r.end, tuple(d.chosen for d in r.decisions), r.detail) for r in ex.records]
 
 
 def test_untried_lists_the_siblings_deepest_first() -> None:

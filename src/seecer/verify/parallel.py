@@ -175,6 +175,16 @@ def _worker_init() -> None:
     stopping.reset()
 
 
+def depth_first_items(top: Exploration) -> list[tuple[int, int, Any]]:
+    """The top of a split search in depth-first order: its records and its tasks,
+    each as (position, 1 for a task or 0 for a record, task index or record). A task
+    at position p comes before the top's record p (the records after it)."""
+    items: list[tuple[int, int, Any]] = [(pos, 1, k) for k, (pos, _) in enumerate(top.tasks)]
+    items += [(i, 0, r) for i, r in enumerate(top.records)]
+    items.sort(key=lambda x: (x[0], -x[1]))
+    return items
+
+
 def merge(
     top: Exploration,
     parts: list[Exploration | None],
@@ -186,10 +196,7 @@ def merge(
     The indices of the tasks that take part are appended to `used`."""
     used = used if used is not None else []
     out = Exploration(runs=top.runs)
-    items: list[tuple[int, int, Any]] = [(pos, 1, k) for k, (pos, _) in enumerate(top.tasks)]
-    items += [(i, 0, r) for i, r in enumerate(top.records)]
-    # A task at position p comes before the top's record p (records after it).
-    items.sort(key=lambda x: (x[0], -x[1]))
+    items = depth_first_items(top)
     for n, (_pos, is_task, item) in enumerate(items):
         last_item = n == len(items) - 1
         if is_task:

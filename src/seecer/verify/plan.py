@@ -545,9 +545,7 @@ class PlanVerifier:
         sequentially, from that path (the tasks after it are not used)."""
         out = Exploration(runs=top.runs)
         open_ = set(everything)
-        items: list[tuple[int, int, Any]] = [(pos, 1, k) for k, (pos, _) in enumerate(top.tasks)]
-        items += [(i, 0, r) for i, r in enumerate(top.records)]
-        items.sort(key=lambda x: (x[0], -x[1]))
+        items = parallel.depth_first_items(top)
         for n, (_pos, is_task, item) in enumerate(items):
             last_item = n == len(items) - 1
             if is_task:
