@@ -54,7 +54,7 @@ def test_wrong_arity_fails_when_run_and_only_there(tmp_path, capsys) -> None:
     failing = [
         cex
         for cex in data["counterexamples"]
-        if any("PROGRAM-ERROR MAKE-QUATERNION" in v["detail"] for v in cex["violations"])
+        if any("PROGRAM-ERROR MAKE-QUATERNION" in v.get("detail", "") for v in cex["violations"])
     ]
     assert failing
     for cex in failing:

@@ -531,8 +531,14 @@ def _check(args: argparse.Namespace) -> int:
     return check(args.plan, args.entry, features, args.strict, args.json)
 
 
+# Stacks tried for the command's thread, largest first: long formulas nest deeply.
+STACK_SIZES = (512 * 1024 * 1024, 64 * 1024 * 1024)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run a command in a thread with a large stack: long formulas nest deeply."""
+    """Run a command in a thread with a large stack: long formulas nest deeply.
+    Under a memory limit that leaves no room for it, a smaller stack is taken, and
+    without any thread the command runs in this one."""
 
     result: list[int] = [EXIT_INTERNAL]
     old_limit = sys.getrecursionlimit()
@@ -542,13 +548,23 @@ def main(argv: Sequence[str] | None = None) -> int:
         result[0] = _main(argv)
 
     try:
-        threading.stack_size(512 * 1024 * 1024)
         sys.setrecursionlimit(max(old_limit, 200_000))
-        worker = threading.Thread(target=target, name="seecer")
-        with _sigint_stops(worker):
-            worker.start()
-            while worker.is_alive():
-                worker.join(0.1)
+        for stack in STACK_SIZES:
+            threading.stack_size(stack)
+            worker = threading.Thread(target=target, name="seecer")
+            try:
+                with _sigint_stops(worker):
+                    worker.start()
+                    while worker.is_alive():
+                        worker.join(0.1)
+                break
+            except RuntimeError:  # no room for that stack (a memory limit): a smaller one
+                if worker.ident is not None:
+                    raise
+        else:  # no thread at all: run here, with this thread's stack
+            threading.stack_size(old_size)
+            sys.setrecursionlimit(old_limit)
+            result[0] = _main(argv)
     finally:
         threading.stack_size(old_size)
         sys.setrecursionlimit(old_limit)
