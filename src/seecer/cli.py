@@ -545,6 +545,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     old_size = threading.stack_size()
 
     def target() -> None:
+        # only this thread needs the big stack: threads the command starts (solver
+        # and Ctrl-C timers) get the default one, also under a memory limit
+        threading.stack_size(old_size)
         result[0] = _main(argv)
 
     try:
