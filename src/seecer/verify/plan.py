@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import gc
 import time as _time
-from dataclasses import dataclass, field, replace
+from dataclasses import replace
 from typing import Any
 
 from seecer.cpl.errors import CplError, StepLimit
@@ -46,117 +46,20 @@ from seecer.symex.values import FALSE, TRUE, Failed, SymBool, SymChoice, atom, c
 from seecer.verify import parallel
 from seecer.verify.binding import Binding, Mapper
 from seecer.verify.counterexample import Counterexample, Violation, evaluate, find_instance
+from seecer.verify.plan_result import (
+    BUILTINS,
+    NO_RUNTIME_ERROR,
+    NO_UNCAUGHT_FAILURE,
+    Aborted,
+    PathStep,
+    PlanCounterexample,
+    PlanOptions,
+    PlanResult,
+    Unsupported,
+)
 from seecer.verify.properties import select_properties
 from seecer.verify.sequence import Verdict
 from seecer.verify.slices import SafetySlices
-
-
-@dataclass
-class PlanOptions:
-    entry: str = "main"
-    inputs: dict[str, str] = field(default_factory=dict)
-    only: list[str] | None = None
-    all: bool = False  # collect every counterexample (each path stops at its violation)
-    # Stop at the first counterexample (the paper's Table 1); by default the search
-    # goes on until every property that can fail has a counterexample.
-    first: bool = False
-    max_steps: int = 100_000
-    max_paths: int = 10_000
-    max_depth: int = 1000
-    timeout: float | None = None
-    backend: str = "pysat"
-    solver: str = "cadical153"
-    jobs: int = 1  # worker processes for the path search (1: search in this process)
-    split_at: int | None = None  # branchings searched before splitting (None: by jobs)
-    merge: bool = True  # merge pure branches and symbolic performs instead of splitting
-    allow_failure: bool = False  # turn the built-in properties (BUILTINS) off
-    started: float | None = None  # perf_counter() when the run began (the timeout counts from it)
-
-
-# Built-in properties of every plan, on by default (`--only` may name them,
-# `--allow-failure` turns them off): a run-time error (a type error, a wrong
-# arity, ...) is never reached, and no plan failure escapes the entry function.
-NO_RUNTIME_ERROR = "NoRuntimeError"
-NO_UNCAUGHT_FAILURE = "NoUncaughtFailure"
-BUILTINS = (NO_RUNTIME_ERROR, NO_UNCAUGHT_FAILURE)
-
-
-@dataclass(frozen=True)
-class Aborted:
-    """How a path ended that reached a run-time error or an uncaught failure while
-    the built-in property for it was not checked (`--allow-failure`, `--only`)."""
-
-    builtin: str  # NO_RUNTIME_ERROR or NO_UNCAUGHT_FAILURE
-    text: str
-
-
-class Unsupported(CplError):
-    """A plan the verifier cannot execute symbolically (a located limitation, exit 2)."""
-
-
-@dataclass
-class PathStep:
-    """One decision on a path: where, what was decided."""
-
-    file: str
-    line: int
-    column: int
-    what: str
-    source: str = ""
-
-    def to_json(self) -> dict:
-        return {
-            "file": self.file,
-            "line": self.line,
-            "column": self.column,
-            "outcome": self.what,
-            "source": self.source,
-        }
-
-
-@dataclass
-class PlanCounterexample:
-    counterexample: Counterexample
-    inputs: dict[str, str]
-    path: list[PathStep]
-    actions: dict[int, list[str]]
-    # Where each timepoint's performs are in the plan (for reports that link an
-    # action to its plan line; several for the performs of one `cpl:par`).
-    action_spans: dict[int, list[Any]] = field(default_factory=dict)
-
-    def to_json(self) -> dict:
-        data = self.counterexample.to_json()
-        data["inputs"] = self.inputs
-        data["path"] = [p.to_json() for p in self.path]
-        data["actions"] = {str(t): a for t, a in sorted(self.actions.items())}
-        return data
-
-
-@dataclass
-class PlanResult:
-    verdict: Verdict
-    exploration: Exploration
-    counterexamples: list[PlanCounterexample]
-    properties: list[Sentence]
-    reasons: list[str]
-    solver_calls: int
-    ground_seconds: float
-    solve_seconds: float
-    total_seconds: float
-    inconsistency: Any = None
-    builtins: list[str] = field(default_factory=list)  # the built-in properties checked
-    notes: list[str] = field(default_factory=list)  # paths that ended in an unchecked error
-    # Every property was checked on every path until it had a counterexample (the
-    # search was neither stopped early nor cut): a property without one holds.
-    searched_all: bool = False
-
-    @property
-    def paths(self) -> int:
-        return self.exploration.paths
-
-    @property
-    def counterexample(self) -> PlanCounterexample | None:
-        return self.counterexamples[0] if self.counterexamples else None
 
 
 class _Stop(Exception):
