@@ -1,12 +1,18 @@
 """The paper's Table 1 beside seecer's: the six supermarket plans, verified.
 
     python benchmarks/table1.py [--json] [--only NAME]... [--sweep] [--timeout S] [--jobs N]
+    python benchmarks/table1.py --against REV [--repeat K] [--only NAME]...
 
 For each plan: lines of the plan, verdict, paths, total time, time grounding /
 encoding, solver time, and the paper's figures (DEC-SEECER, 2022) next to them
 with the speed-up. `--sweep` adds the scaling sweep: Shopping Demo with 2..6
 objects and Shelf Filling with 3..5 (examples/supermarket/scaling/). `--jobs N`
 searches each plan with N worker processes (`seecer verify --jobs`).
+`--against REV` measures this tree and git revision REV (e.g. `HEAD~1`, checked
+out in a temporary worktree) side by side in one run: each plan in a fresh
+process per tree, the trees alternating, K times each; the best time of each
+is printed with both verdicts and path counts (a refactoring must not change
+them, and should not slow down beyond noise).
 Verdicts come from the environment and the plans only: each run is a plain
 `verify_plan` call; the expected column is printed for comparison, not used.
 """
@@ -15,8 +21,11 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import platform
+import subprocess
 import sys
+import tempfile
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -119,6 +128,65 @@ def machine() -> str:
     return f"{cpu_name()}, {os.cpu_count()} cores, Python {platform.python_version()}"
 
 
+def _run_tree(tree: Path, plan_file: str, timeout: float | None) -> dict:
+    """One plan of Table 1 measured by `tree`'s own benchmark, in a fresh process."""
+    cmd = [sys.executable, str(tree / "benchmarks" / "table1.py"), "--json", "--only", plan_file]
+    if timeout is not None:
+        cmd += ["--timeout", str(timeout)]
+    env = dict(os.environ, PYTHONPATH=str(tree / "src"))
+    out = subprocess.run(cmd, cwd=tree, env=env, capture_output=True, text=True, check=True)
+    return json.loads(out.stdout)[0]
+
+
+def compare(rev: str, repeat: int, only: list[str], timeout: float | None) -> int:
+    """This tree beside revision `rev`, plan by plan (see the module docstring)."""
+    with tempfile.TemporaryDirectory() as tmp:
+        other = Path(tmp) / "rev"
+        subprocess.run(
+            ["git", "-C", str(ROOT), "worktree", "add", "--detach", str(other), rev],
+            check=True,
+            capture_output=True,
+        )
+        try:
+            rows = []
+            for row in ROWS:
+                if only and not any(o in row.file for o in only):
+                    continue
+                now, then = [], []
+                for _ in range(repeat):
+                    now.append(_run_tree(ROOT, row.file, timeout))
+                    then.append(_run_tree(other, row.file, timeout))
+                best_now = min(r["time_s"] for r in now)
+                best_then = min(r["time_s"] for r in then)
+                rows.append(
+                    {
+                        "plan": row.plan,
+                        "verdict": now[0]["verdict"],
+                        f"verdict {rev}": then[0]["verdict"],
+                        "paths": now[0]["paths"],
+                        f"paths {rev}": then[0]["paths"],
+                        "time_s": best_now,
+                        f"time_s {rev}": best_then,
+                        "ratio": round(best_now / max(best_then, 1e-9), 2),
+                    }
+                )
+                print(f"done: {row.plan}", file=sys.stderr)
+        finally:
+            subprocess.run(
+                ["git", "-C", str(ROOT), "worktree", "remove", "--force", str(other)],
+                check=False,
+                capture_output=True,
+            )
+    print(f"machine: {machine()}; best of {repeat} per tree, trees alternating")
+    print(f"this tree beside {rev} (ratio = time now / time at {rev})\n")
+    print(table(rows, list(rows[0]) if rows else ["plan"]))
+    same = all(
+        r["verdict"] == r[f"verdict {rev}"] and r["paths"] == r[f"paths {rev}"] for r in rows
+    )
+    print("\nverdicts and paths: " + ("the same" if same else "DIFFERENT"))
+    return 0 if same else 1
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--json", action="store_true")
@@ -126,7 +194,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--sweep", action="store_true", help="also the scaling sweep")
     ap.add_argument("--timeout", type=float, default=None, help="seconds per plan")
     ap.add_argument("--jobs", type=int, default=1, help="worker processes per plan")
+    ap.add_argument("--against", metavar="REV", help="measure beside git revision REV")
+    ap.add_argument("--repeat", type=int, default=3, help="runs per tree with --against")
     args = ap.parse_args(argv)
+    if args.against:
+        return compare(args.against, max(1, args.repeat), args.only, args.timeout)
     binding = SUPER / "binding.toml"
     results = []
     for row in ROWS:

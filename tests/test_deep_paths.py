@@ -23,7 +23,8 @@ from seecer.dec.reasoner import load_domain
 from seecer.dec.session import Session
 from seecer.symex import engine
 from seecer.verify.binding import Binding
-from seecer.verify.plan import PlanOptions, PlanVerifier, _disjuncts, load_plan
+from seecer.verify.checks import disjuncts as _disjuncts
+from seecer.verify.plan import PlanOptions, PlanVerifier, load_plan
 from seecer.verify.properties import select_properties
 from seecer.verify.slices import SafetySlices
 

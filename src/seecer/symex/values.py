@@ -1,9 +1,10 @@
 """Symbolic plan values: Booleans and choices whose truth the DEC environment decides.
 
 A symbolic value never holds solver variables directly: it is built from ground
-atom keys, and `build(session)` turns it into a ground formula of that
-session. So it stays meaningful when a session is re-ground (time-as-data
-domains) and equal values have equal identities (used to replay paths).
+atom keys, which the environment's side turns into its own formulas
+(`seecer.verify.store.build`). So it stays meaningful when a session is
+re-ground (time-as-data domains) and equal values have equal identities (used
+to replay paths).
 
 Conditions are hash-consed `Expr` nodes: equal conditions are the same object,
 their hash is computed once, and equality is identity. A path re-executes the
@@ -16,8 +17,6 @@ from __future__ import annotations
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import Any
-
-from seecer.dec.cnf import GF, mk_and, mk_or, neg
 
 Key = tuple  # (pred, args) of a ground atom
 
@@ -114,34 +113,8 @@ class SymBool:
     def negate(self) -> SymBool:
         return SymBool(negation(self.expr), self.origin)
 
-    def build(self, session) -> GF:
-        return _build(self.expr, session)
-
     def __repr__(self) -> str:
         return f"SymBool({self.origin or self.expr!r})"
-
-
-def _build(expr: Expr, session) -> GF:
-    cache = session.__dict__.setdefault("_sym_built", {})
-    g = cache.get(expr)
-    if g is None:
-        g = _build_new(expr, session)
-        cache[expr] = g
-    return g
-
-
-def _build_new(expr: Expr, session) -> GF:
-    kind = expr.kind
-    if kind == "atom":
-        pred, args = expr.arg
-        return session.literal(pred, args)
-    if kind == "not":
-        return neg(_build(expr.arg, session))
-    if kind == "or":
-        return mk_or(_build(x, session) for x in expr.arg)
-    if kind == "and":
-        return mk_and(_build(x, session) for x in expr.arg)
-    return bool(expr.arg)
 
 
 @dataclass(frozen=True)

@@ -282,7 +282,7 @@ def _build(job: Job) -> Any:
     """Load, ground and check the job's plan and environment in this process."""
     from seecer.cpl.check import load_for_verify
     from seecer.dec.reasoner import load_domain
-    from seecer.verify import plan as plan_module
+    from seecer.verify import path_report
     from seecer.verify.binding import Binding
     from seecer.verify.externals import match
     from seecer.verify.plan import PlanVerifier
@@ -309,7 +309,7 @@ def _build(job: Job) -> Any:
     if binding.externals:
         verifier.external_specs = match(binding.externals, externals, str(job.binding))
     for name, text in job.files:  # source lines for reports, as the client sees them
-        plan_module._LINES[where(name)] = text.splitlines()
+        path_report._LINES[where(name)] = text.splitlines()
     verifier._initial_check()  # also the safety instances at timepoint 0
     return verifier
 

@@ -1,0 +1,272 @@
+"""The world as a plan under verification sees it: performs build timepoints,
+function calls read DEC functions, externals are overridden by the binding.
+
+Every `perform` at plan step t becomes `Happens(E, t)` (nothing else happens at
+t) and the horizon grows to t+1; the performs of one `cpl:par` share their
+timepoint. A timepoint stays open until the path's next decision or its end
+closes it (`close_timepoint`): then its events happen and safety is checked.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from seecer.dec.domain import Domain, Sentence
+from seecer.errors import SeecerError
+from seecer.symex.decide import Brancher
+from seecer.symex.engine import NOT_HANDLED
+from seecer.symex.path import OpenTimepoint, PathState, PathStop
+from seecer.symex.search import Infeasible, PathEnd
+from seecer.symex.values import FALSE, TRUE, Failed, SymBool, SymChoice, atom, conj, disj
+from seecer.verify.binding import Mapper
+from seecer.verify.checks import PropertyChecker
+from seecer.verify.plan_result import Unsupported
+from seecer.verify.store import SessionStore
+
+
+class PlanWorld:
+    """The `SymWorld` of the symbolic interpreter for one verification run."""
+
+    def __init__(
+        self,
+        dom: Domain,
+        mapper: Mapper,
+        store: SessionStore,
+        checker: PropertyChecker,
+        safety: list[Sentence],
+        max_depth: int,
+    ) -> None:
+        self.dom = dom
+        self.mapper = mapper
+        self.store = store
+        self.session = store.session
+        self.checker = checker
+        self.safety = safety
+        self.max_depth = max_depth
+        self.returnval = dom.symbols.get("ReturnVal")
+        self.brancher: Brancher | None = None  # set by the verifier (it closes our timepoints)
+        self.external_specs: dict = {}  # canonical external name -> ExternalSpec
+        self._perform_checks: dict[tuple, bool] = {}
+        self.path: PathState | None = None
+
+    def start(self, path: PathState) -> None:
+        self.path = path
+
+    # ------------------------------------------------------------ performs
+
+    def perform(self, plain: dict, step: int, span) -> Any:
+        try:
+            event = self.mapper.event_for(plain, "perform")
+        except SeecerError as exc:
+            raise SeecerError(exc.message, span) from None
+        self._pend(step, [(event, TRUE)], TRUE, span)
+        return self._return_value(step)
+
+    def perform_options(self, options: list[tuple[dict, Any]], step: int, span) -> Any:
+        """A perform whose designator is symbolic: the event of the option whose
+        condition holds happens, so one path stands for every option, exactly as
+        the paths a split on the designator's values would follow (see
+        `close_timepoint`).
+
+        That needs, on this path: no option is a failure, and no two options hold
+        together (or two events would happen at once where a split has one);
+        otherwise the path splits (NOT_HANDLED)."""
+        if self.session.rebuild:
+            return NOT_HANDLED  # conditions are over one grounding's variables
+        path = self._path()
+        failing = disj(cond for plain, cond in options if isinstance(plain, Failed))
+        events = []
+        for plain, cond in options:
+            if isinstance(plain, Failed):
+                continue
+            try:
+                events.append((self.mapper.event_for(plain, "perform"), cond))
+            except SeecerError:
+                return NOT_HANDLED  # split: report the error only where it can happen
+        entries = by_event(events)
+        conds = [c for _, c in entries]
+        both = [conj((a, b)) for i, a in enumerate(conds) for b in conds[i + 1 :]]
+        refute = disj([failing, *both])
+        if refute is not FALSE and path.knowledge.value(refute) is not False:
+            if path.open_timepoint is not None and path.open_timepoint.step == step:
+                return NOT_HANDLED  # a PAR sibling: no solver call inside the timepoint
+            self.close_timepoint()
+            key = (path.choices(), "perform", step)
+            ok = self._perform_checks.get(key)
+            if ok is None:
+                ok = self._perform_checks[key] = self._brancher().satisfiable(refute) is False
+            if not ok:
+                return NOT_HANDLED
+        self._pend(step, entries, disj(conds), span)
+        return self._return_value(step)
+
+    def _pend(self, step: int, entries: list[tuple], defined: Any, span) -> None:
+        """Add events to the timepoint being built (performs of one PAR share it)."""
+        path = self._path()
+        tp = path.open_timepoint
+        if tp is not None and tp.step == step:
+            tp.entries.extend(entries)
+            tp.defined.append(defined)
+            path.action_spans.setdefault(step, []).append(span)
+            return
+        if tp is not None and step <= tp.step:
+            raise Unsupported("a perform inside PAR after a decision on a sibling", span)
+        self.close_timepoint()
+        if step >= self.max_depth:
+            raise PathStop(PathEnd.CUT, (f"at depth {self.max_depth}", "--max-depth"))
+        path.open_timepoint = OpenTimepoint(step, list(entries), [defined])
+        path.action_spans[step] = [span]
+
+    def _return_value(self, step: int) -> Any:
+        rv = self.returnval
+        t = step + 1
+        if rv is None or rv.kind != "ctor" or rv.sort != "fluent":
+            return True
+        if not rv.arg_sorts:
+            return SymBool.atom(("HoldsAt", (("ReturnVal",), t)), f"ReturnVal at {t}")
+        if len(rv.arg_sorts) == 1:
+            sort = rv.arg_sorts[0]
+            return SymChoice(
+                sort,
+                tuple(
+                    (self.mapper.to_plan(v), atom(("HoldsAt", (("ReturnVal", v), t))))
+                    for v in self.dom.domain(sort)
+                ),
+                f"ReturnVal at {t}",
+            )
+        raise SeecerError("ReturnVal may take at most one argument")
+
+    # ------------------------------------------------------------ timepoints
+
+    def close_timepoint(self) -> None:
+        """Close the open timepoint: its events happen, nothing else; check safety.
+
+        Events of symbolic performs happen exactly when their conditions hold, and
+        some option of each such perform holds (the paths a split would follow).
+        Each option that has a model before the events must still have one after,
+        or the environment contradicts that option's action: reported as an
+        inconsistency, as on the path a split would have made for it.
+        """
+        path = self._path()
+        tp = path.open_timepoint
+        if tp is None:
+            return
+        path.open_timepoint = None
+        step, entries = tp.step, tp.entries
+        defined = [d for d in tp.defined if d is not TRUE]
+        conditional = bool(defined) or any(c is not TRUE for _, c in entries)
+        if conditional:
+            entries = self._feasible_entries(step, by_event(entries))
+            if not entries:
+                raise Infeasible()  # no option of the perform has a model: not a path
+        path.actions[step] = entries
+        chosen = tuple(sorted(entries, key=lambda x: repr(x[0])))
+        s = self.session
+        store = self.store
+
+        def apply() -> None:
+            s.set_horizon(step + 1)
+            if all(c is TRUE for _, c in chosen):
+                s.happens_exactly(step, [e for e, _ in chosen])
+            else:
+                s.happens_when(step, [(e, store.build(c)) for e, c in chosen])
+            for d in defined:
+                s.add(store.build(d))
+
+        for d in defined:
+            path.knowledge.learn(d)
+        if not store.replay.op(("time", step, chosen, tuple(defined)), apply, step + 1):
+            path.safe_through = step + 1
+            return  # checked when this prefix was first explored
+        if conditional and len(entries) > 1:
+            self._options_survive(step, entries)
+        # No separate consistency call here: a violation found below is a model, and
+        # a path that never meets a model again is checked at its end (or at its next
+        # decision), so an inconsistent path is always reported, never counted as safe.
+        self.checker.check(self.safety, "safety")
+        path.safe_through = step + 1
+
+    def _feasible_entries(self, step: int, entries: list[tuple]) -> list[tuple]:
+        """The events of a symbolic perform whose condition has a model before it."""
+        index = list(range(len(entries)))
+        conds = {i: entries[i][1] for i in index}
+        feasible = self._brancher().feasible_options(f"perform at {step}", index, conds)
+        return [entries[i] for i in feasible]
+
+    def _options_survive(self, step: int, entries: list[tuple]) -> None:
+        """Every option of a symbolic perform still has a model once its event
+        happened (at most one solver call per option)."""
+        built = {i: self.store.build(c) for i, (_, c) in enumerate(entries)}
+        survivors = self.store.with_models_built(built, list(built))
+        lost = [i for i in built if i not in survivors]
+        if lost:
+            self._path().actions[step] = [(entries[lost[0]][0], TRUE)]
+            self.store.inconsistent(step)
+
+    # ------------------------------------------------------------ functions, externals
+
+    def external_spec(self, name: str) -> Any:
+        return self.external_specs.get(name)
+
+    def external_call(self, spec: Any, args: list[Any], span) -> Any:
+        """A `[externals]` override that reads a DEC function or performs an event."""
+        from seecer.cpl.forms import Keyword
+        from seecer.cpl.values import DesignatorValue
+        from seecer.verify.binding import FunctionBinding, kebab
+
+        what = f"external {spec.key}"
+        try:
+            if spec.dec is not None:
+                return self.mapper.call_function(FunctionBinding(spec.dec, spec.scale), args, what)
+            sym = self.dom.symbols.get(spec.event)
+            if sym is None or sym.sort != "event" or len(args) != len(sym.arg_sorts):
+                n = len(sym.arg_sorts) if sym is not None else 0
+                raise SeecerError(f"{what}: no event {spec.event} of {len(args)} arguments ({n})")
+            keys = self.mapper.binding.events.get(spec.event) or list(sym.arg_sorts)
+            props = [("TYPE", Keyword(kebab(spec.event)))]
+            props += [(k.upper(), a) for k, a in zip(keys, args, strict=False)]
+            return DesignatorValue("action", tuple(props))
+        except SeecerError as exc:
+            raise SeecerError(exc.message, span) from None
+
+    def choose_external_value(self, desig: Any, key: str, value: Any, span) -> Any:
+        """An external's value as the property `key` of a performed designator: any
+        constant of the sort of the event argument it fills, chosen on the path (the
+        same value of the same call everywhere on it)."""
+        from seecer.symex.externals import cut
+
+        sort = self.mapper.argument_sort(desig.to_plain(), key.lower())
+        if sort is None or not self.dom.domain(sort):
+            raise cut(value, f"it is the designator property {key.lower()}", span)
+        options = [self.mapper.to_plan(v) for v in self.dom.domain(sort)]
+        label = f"external {value.name.lower()} as {key.lower()}"
+        return self._brancher().pick(("external value", value.serial, sort), label, options, span)
+
+    def call_function(self, name: str, args: list[Any], span) -> Any:
+        fb = self.mapper.function_for(name)
+        if fb is None:
+            return NOT_HANDLED
+        from seecer.cpl.forms import Keyword
+
+        if not any(isinstance(a, Keyword) for a in args):
+            return NOT_HANDLED
+        try:
+            return self.mapper.call_function(fb, args, f"({name.lower()} ...)")
+        except SeecerError as exc:
+            raise SeecerError(exc.message, span) from None
+
+    def _path(self) -> PathState:
+        assert self.path is not None, "PlanWorld.start was not called"
+        return self.path
+
+    def _brancher(self) -> Brancher:
+        assert self.brancher is not None, "PlanWorld.brancher was not set"
+        return self.brancher
+
+
+def by_event(entries: list[tuple]) -> list[tuple]:
+    """(event, condition) pairs with one pair per event (conditions joined)."""
+    conds: dict[Any, list] = {}
+    for event, cond in entries:
+        conds.setdefault(event, []).append(cond)
+    return [(event, disj(cs)) for event, cs in conds.items()]
