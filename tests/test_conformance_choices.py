@@ -9,8 +9,8 @@ from pathlib import Path
 import pytest
 
 from seecer.dec.completion import MAX_CLAUSES
+from seecer.dec.errors import DecSemanticError
 from seecer.dec.reasoner import load_domain, run
-from seecer.errors import DecSemanticError
 
 EC = "load foundations/Root.e\nload foundations/EC.e\n"
 T1 = "range time 0 1\nrange offset 1 1\n"

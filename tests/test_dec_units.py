@@ -17,13 +17,13 @@ from seecer.dec import ir
 from seecer.dec.cnf import CnfBuilder, Node, mk_and, mk_or, neg
 from seecer.dec.domain import Domain
 from seecer.dec.encode import encode
+from seecer.dec.errors import DecSemanticError
 from seecer.dec.ground import AtomPool, Grounder
 from seecer.dec.loader import FOUNDATIONS_DIR
 from seecer.dec.model import DecModel, listing_lines, normal_diff
 from seecer.dec.parser import parse_file, parse_text
 from seecer.dec.reasoner import load_domain, run
 from seecer.dec.solve import enumerate_models
-from seecer.errors import DecSemanticError
 
 # ---------------------------------------------------------------- helpers
 

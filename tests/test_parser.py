@@ -7,6 +7,7 @@ from pathlib import Path
 import pytest
 
 from seecer.dec import loader as loader_mod
+from seecer.dec.errors import DecSyntaxError, LoadError
 from seecer.dec.loader import LoadedProgram, load_program
 from seecer.dec.parser import parse_file, parse_formula, parse_text
 from seecer.dec.syntax import (
@@ -32,7 +33,6 @@ from seecer.dec.syntax import (
     SymbolListDecl,
     Var,
 )
-from seecer.errors import DecSyntaxError, LoadError
 
 
 def f(text: str):

@@ -1,8 +1,28 @@
-"""Located errors: every bad input is reported as `file:line:col: message`."""
+"""The ground floor: source positions and the located error every bad input raises.
+
+Every bad input is reported as `file:line:col: message`. This module imports nothing
+from seecer, so every package may import it; the errors of one front end live with it
+(`seecer.dec.errors`, `seecer.cpl.errors`).
+"""
 
 from __future__ import annotations
 
-from seecer.dec.syntax import Span
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Span:
+    """A position in a source file (1-based line and column)."""
+
+    file: str
+    line: int
+    column: int
+
+    def __str__(self) -> str:
+        return f"{self.file}:{self.line}:{self.column}"
+
+
+NO_SPAN = Span("<builtin>", 0, 0)
 
 
 class SeecerError(Exception):
@@ -17,15 +37,3 @@ class SeecerError(Exception):
         if self.span is None:
             return self.message
         return f"{self.span}: {self.message}"
-
-
-class DecSyntaxError(SeecerError):
-    """The text of a `.e` file does not follow the grammar."""
-
-
-class DecSemanticError(SeecerError):
-    """Well-formed text that is not a valid domain (undeclared symbol, sort clash, ...)."""
-
-
-class LoadError(SeecerError):
-    """A `load` that cannot be resolved, read, or that forms a cycle."""

@@ -13,8 +13,7 @@ import os
 import stat
 from pathlib import Path
 
-from seecer.dec.syntax import Span
-from seecer.errors import SeecerError
+from seecer.errors import SeecerError, Span
 
 MAX_SOURCE_BYTES = 64 * 1024 * 1024
 """The largest source file read (64 MiB: far above any hand-written or generated model)."""

@@ -31,7 +31,7 @@ from seecer.cpl.natives import NativeError, as_list, eql
 from seecer.cpl.scope import Scope
 from seecer.cpl.specials import special
 from seecer.cpl.values import CONDITION_PARENTS, Failure, lisp_text
-from seecer.dec.syntax import Span
+from seecer.errors import Span
 
 if TYPE_CHECKING:
     from seecer.cpl.expand import Expander

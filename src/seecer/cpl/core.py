@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 
 from seecer.cpl.forms import Keyword, Symbol
-from seecer.dec.syntax import NO_SPAN, Span
+from seecer.errors import NO_SPAN, Span
 
 Value = int | Fraction | str | bool | None | Keyword | Symbol | tuple
 

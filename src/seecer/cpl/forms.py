@@ -10,7 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from fractions import Fraction
 
-from seecer.dec.syntax import NO_SPAN, Span
+from seecer.errors import NO_SPAN, Span
 
 
 @dataclass(frozen=True)

@@ -25,7 +25,7 @@ from seecer.cpl.values import (
     from_plain,
     lisp_text,
 )
-from seecer.dec.syntax import Span
+from seecer.errors import Span
 
 
 class World(Protocol):

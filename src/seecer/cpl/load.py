@@ -32,7 +32,7 @@ from seecer.cpl.packages import DEFINERS, Resolved, resolve
 from seecer.cpl.reader import read_file
 from seecer.cpl.scope import Scope
 from seecer.cpl.specials import SPECIALS
-from seecer.dec.syntax import Span
+from seecer.errors import Span
 
 #: Top-level forms read as declarations and not expanded (prolog facts: a query is an
 #: external call wherever a plan makes one).

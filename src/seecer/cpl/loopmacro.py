@@ -17,7 +17,7 @@ from seecer.cpl import core as c
 from seecer.cpl.forms import Form, Keyword, SList, Symbol, show
 from seecer.cpl.lowering import and_, error, let, seq, symbol
 from seecer.cpl.scope import Scope
-from seecer.dec.syntax import Span
+from seecer.errors import Span
 
 if TYPE_CHECKING:
     from seecer.cpl.expand import Expander

@@ -8,7 +8,7 @@ from seecer.cpl import core as c
 from seecer.cpl.errors import CplError
 from seecer.cpl.forms import Form, Keyword, Number, SList, String, Symbol, head_name, show
 from seecer.cpl.values import DottedList
-from seecer.dec.syntax import Span
+from seecer.errors import Span
 
 
 def error(message: str, form: Form) -> CplError:

@@ -20,7 +20,7 @@ from seecer.cpl.errors import CplError
 from seecer.cpl.forms import Form, Keyword, Number, SList, String, Symbol
 from seecer.cpl.lowering import datum, error, let, nargs, symbol
 from seecer.cpl.scope import Scope
-from seecer.dec.syntax import Span
+from seecer.errors import Span
 
 if TYPE_CHECKING:
     from seecer.cpl.expand import Expander

@@ -37,7 +37,7 @@ from seecer.cpl.forms import (
     String,
     Symbol,
 )
-from seecer.dec.syntax import Span
+from seecer.errors import Span
 from seecer.source import SourceError, read_source
 
 #: The features of SBCL on Linux (x86-64), as `*features*` holds them (without the colon).

@@ -29,8 +29,8 @@ from dataclasses import dataclass
 
 from seecer.dec import ir
 from seecer.dec.domain import Domain, Sentence
+from seecer.dec.errors import DecSemanticError
 from seecer.dec.syntax import Span
-from seecer.errors import DecSemanticError
 
 DEFAULT_MAX_INSTANCES = 2_000_000
 """The commands' default. The largest estimate in the DEC reasoner's corpus is 252,570

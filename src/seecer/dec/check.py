@@ -9,7 +9,7 @@ from __future__ import annotations
 from seecer.dec import ir
 from seecer.dec import syntax as st
 from seecer.dec.domain import Domain, Sentence
-from seecer.errors import DecSemanticError
+from seecer.dec.errors import DecSemanticError
 
 Scope = dict[str, str]
 

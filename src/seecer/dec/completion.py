@@ -32,8 +32,8 @@ from dataclasses import dataclass, field
 
 from seecer.dec import ir
 from seecer.dec.cnf import GF, mk_and, mk_or
+from seecer.dec.errors import DecSemanticError
 from seecer.dec.instantiate import Out
-from seecer.errors import DecSemanticError
 
 Literal = tuple[ir.Formula, bool]
 

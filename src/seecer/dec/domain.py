@@ -12,8 +12,8 @@ import warnings
 from dataclasses import dataclass, field
 
 from seecer.dec import syntax as st
+from seecer.dec.errors import DecSemanticError
 from seecer.dec.ir import Formula, Value
-from seecer.errors import DecSemanticError
 
 KNOWN_OPTIONS = {
     "debug",

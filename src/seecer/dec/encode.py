@@ -23,6 +23,7 @@ from seecer.dec import ir
 from seecer.dec.cnf import GF, CnfBuilder, mk_and, mk_or, neg
 from seecer.dec.completion import ClauseDef, Status, clause_defs, normalize_head, status
 from seecer.dec.domain import Domain, Sentence
+from seecer.dec.errors import DecSemanticError
 from seecer.dec.exclusion import exclusion_sentences
 from seecer.dec.ground import (
     EFFECT_PREDICATES,
@@ -32,7 +33,6 @@ from seecer.dec.ground import (
     _head_key,
     _value_key,
 )
-from seecer.errors import DecSemanticError
 
 DEC_ORIGIN = -2
 BUILTIN_ORIGIN = -3

@@ -25,7 +25,7 @@ import itertools
 
 from seecer.dec import ir
 from seecer.dec.domain import Domain, Sentence, Symbol
-from seecer.errors import DecSemanticError
+from seecer.dec.errors import DecSemanticError
 
 
 def _names(sorts: tuple[str, ...], always_number: bool) -> list[str]:

@@ -22,8 +22,8 @@ from seecer.dec import ir
 from seecer.dec.budget import GroundingBudget, current_limit
 from seecer.dec.cnf import GF, mk_and, mk_or, neg
 from seecer.dec.domain import Domain
+from seecer.dec.errors import DecSemanticError
 from seecer.dec.instantiate import Out, Part, Planner, QuantLoop
-from seecer.errors import DecSemanticError
 
 Env = dict[str, ir.Value]
 TermFn = Callable[[Env], ir.Value]

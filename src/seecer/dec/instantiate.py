@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 from seecer.dec import ir
 from seecer.dec.cnf import GF, mk_and, mk_or
 from seecer.dec.domain import Domain
-from seecer.errors import DecSemanticError
+from seecer.dec.errors import DecSemanticError
 
 Env = dict
 

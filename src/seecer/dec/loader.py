@@ -13,9 +13,9 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from seecer.dec.errors import LoadError
 from seecer.dec.parser import parse_text
 from seecer.dec.syntax import LoadDecl, Span, Statement
-from seecer.errors import LoadError
 from seecer.source import SourceError, read_source
 
 __all__ = ["LoadedProgram", "load_program", "FOUNDATIONS_DIR"]

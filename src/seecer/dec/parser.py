@@ -23,6 +23,7 @@ from lark.exceptions import (
     VisitError,
 )
 
+from seecer.dec.errors import DecSyntaxError
 from seecer.dec.syntax import (
     App,
     Arith,
@@ -50,7 +51,6 @@ from seecer.dec.syntax import (
     Term,
     Var,
 )
-from seecer.errors import DecSyntaxError
 from seecer.source import SourceError, read_source
 
 __all__ = ["parse_text", "parse_file", "parse_formula", "KEYWORDS"]

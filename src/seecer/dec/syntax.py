@@ -10,21 +10,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-
-@dataclass(frozen=True)
-class Span:
-    """A position in a source file (1-based line and column)."""
-
-    file: str
-    line: int
-    column: int
-
-    def __str__(self) -> str:
-        return f"{self.file}:{self.line}:{self.column}"
-
-
-NO_SPAN = Span("<builtin>", 0, 0)
-
+# Span lives on the ground floor (seecer.errors); `from seecer.dec.syntax import Span` still works
+from seecer.errors import NO_SPAN, Span
 
 # ---------------------------------------------------------------- terms
 

@@ -21,7 +21,7 @@ from seecer.cpl.errors import CplError, StepLimit
 from seecer.cpl.interp import CplFailure, Env, Interpreter, Performed
 from seecer.cpl.lispnatives import PASS_THROUGH
 from seecer.cpl.values import DesignatorValue, Pose, Vec3
-from seecer.dec.syntax import Span
+from seecer.errors import Span
 from seecer.symex import externals, merge
 from seecer.symex.values import (
     FALSE,

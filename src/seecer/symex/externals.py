@@ -18,7 +18,7 @@ from typing import Any
 
 from seecer.cpl.errors import StepLimit
 from seecer.cpl.values import DesignatorValue, DottedList, Pose, Vec3
-from seecer.dec.syntax import Span
+from seecer.errors import Span
 
 #: Built-ins that only build data: an opaque argument is just stored.
 CONSTRUCTORS = frozenset({"LIST", "LIST*", "CONS", "IDENTITY", "VECTOR"})
