@@ -14,6 +14,7 @@ from hypothesis import strategies as hs
 from pysat.solvers import Solver
 
 from seecer.dec import ir
+from seecer.dec.check import build_domain
 from seecer.dec.cnf import CnfBuilder, Node, mk_and, mk_or, neg
 from seecer.dec.domain import Domain
 from seecer.dec.encode import encode
@@ -42,7 +43,7 @@ def foundations() -> list:
 def domain_of(text: str, with_ec: bool = True) -> Domain:
     """A Domain from text (Root.e and EC.e prepended, as `load` would)."""
     statements = foundations() if with_ec else []
-    return Domain.from_statements([*statements, *parse_text(text, "t.e").statements], ["t.e"])
+    return build_domain([*statements, *parse_text(text, "t.e").statements], ["t.e"])
 
 
 def grounder(dom: Domain) -> Grounder:

@@ -27,7 +27,7 @@ from dataclasses import dataclass, field
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from seecer.dec.domain import Domain
+from seecer.dec.check import build_domain
 from seecer.dec.loader import FOUNDATIONS_DIR
 from seecer.dec.parser import parse_file, parse_text
 from seecer.dec.reasoner import run
@@ -313,7 +313,7 @@ def seecer_count(text: str) -> int:
     statements = list(parse_file(FOUNDATIONS_DIR / "Root.e").statements)
     statements += list(parse_file(FOUNDATIONS_DIR / "EC.e").statements)
     statements += list(parse_text(text, "random.e").statements)
-    dom = Domain.from_statements(statements, ["random.e"])
+    dom = build_domain(statements, ["random.e"])
     return run(dom, 0, explain=False).count
 
 

@@ -139,8 +139,8 @@ def test_z3_backend_agrees_with_pysat(file: str) -> None:
 def test_models_show_atoms_asserted_outside_any_scope() -> None:
     """Atoms that only a formula added at the base scope mentions (no push) are part
     of every model listed: P | Q gives three (P, Q) combinations, times F free."""
+    from seecer.dec.check import build_domain
     from seecer.dec.cnf import mk_or
-    from seecer.dec.domain import Domain
     from seecer.dec.loader import FOUNDATIONS_DIR
     from seecer.dec.parser import parse_file, parse_text
 
@@ -148,7 +148,7 @@ def test_models_show_atoms_asserted_outside_any_scope() -> None:
     statements += list(parse_file(FOUNDATIONS_DIR / "EC.e").statements)
     text = "fluent F\npredicate P()\npredicate Q()\nrange time 0 0\n"
     statements += list(parse_text(text, "pq.e").statements)
-    session = Session(Domain.from_statements(statements, ["pq.e"]))
+    session = Session(build_domain(statements, ["pq.e"]))
     session.add(mk_or([session.literal("P", ()), session.literal("Q", ())]))
     models, exhausted = session.models(0)
     assert (len(models), exhausted) == (6, True)

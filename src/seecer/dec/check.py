@@ -14,6 +14,15 @@ from seecer.dec.errors import DecSemanticError
 Scope = dict[str, str]
 
 
+def build_domain(statements: list[st.Statement], files: list[str] | None = None) -> Domain:
+    """The checked domain of a loaded program: its declarations, then its sentences."""
+    dom, formulas = Domain.declared(statements, files)
+    check_sentences(dom, formulas)
+    for stmt in formulas:
+        dom.warnings.extend(_chain_warnings(stmt.formula))
+    return dom
+
+
 def check_sentences(dom: Domain, formulas: list[st.FormulaStmt]) -> None:
     """Check every sentence; fill dom.sentences, dom.properties, dom.function_tables."""
     for stmt in formulas:
@@ -309,3 +318,29 @@ def _kind_name(sym) -> str:
 def _span(node, default: st.Span) -> st.Span:
     span = getattr(node, "span", None)
     return span if span is not None and span.line else default
+
+
+def _chain_warnings(f: st.Formula) -> list[str]:
+    """A warning for each unparenthesised chain of `->`/`<->` in a formula.
+
+    The DEC reasoner's grammar reads `A -> B -> C` as `(A -> B) -> C` (one
+    precedence level, left-associative), which surprises readers who expect the
+    right-associative reading of logic textbooks.
+    """
+    out: list[str] = []
+    stack: list[object] = [f]
+    while stack:
+        g = stack.pop()
+        if isinstance(g, st.Binary):
+            if g.chain:
+                out.append(
+                    f"{g.span}: warning: `{g.left.op} ... {g.op}` chain read left to right, "
+                    f"as `(... {g.left.op} ...) {g.op} ...` (the DEC reasoner's grammar); "
+                    "add parentheses to say which you mean"
+                )
+            stack.extend((g.left, g.right))
+        elif isinstance(g, st.Not):
+            stack.append(g.operand)
+        elif isinstance(g, st.Quant):
+            stack.append(g.body)
+    return out

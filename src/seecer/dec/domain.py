@@ -1,8 +1,9 @@
 """The symbol table of a loaded domain: sorts, constants, symbols, options.
 
-`Domain.from_statements` reads the flat statement list the loader produced,
-records every declaration, then checks each sentence against them (see
-`check.py`), so that everything after this point works on typed formulas.
+`Domain.declared` reads the flat statement list the loader produced and records
+every declaration; `seecer.dec.check.build_domain` then checks each sentence against
+them, so that everything after that works on typed formulas. This module does not
+import the checker: the checker builds on it.
 """
 
 from __future__ import annotations
@@ -101,11 +102,10 @@ class Domain:
     # ------------------------------------------------------------ building
 
     @classmethod
-    def from_statements(
+    def declared(
         cls, statements: list[st.Statement], files: list[str] | None = None
-    ) -> Domain:
-        from seecer.dec.check import check_sentences
-
+    ) -> tuple[Domain, list[st.FormulaStmt]]:
+        """A domain with every declaration of `statements`, and their sentences unchecked."""
         dom = cls()
         dom.files = list(files or [])
         formulas: list[st.FormulaStmt] = []
@@ -115,10 +115,7 @@ class Domain:
             else:
                 dom._declare(stmt)
         dom._check_sort_graph()
-        check_sentences(dom, formulas)
-        for stmt in formulas:
-            dom.warnings.extend(_chain_warnings(stmt.formula))
-        return dom
+        return dom, formulas
 
     def _declare(self, stmt: st.Statement) -> None:
         if isinstance(stmt, st.SortDecl):
@@ -360,28 +357,3 @@ class Domain:
     def option_on(self, name: str) -> bool:
         return self.options.get(name, "off").lower() in ("on", "true", "1", "yes")
 
-
-def _chain_warnings(f: st.Formula) -> list[str]:
-    """A warning for each unparenthesised chain of `->`/`<->` in a formula.
-
-    The DEC reasoner's grammar reads `A -> B -> C` as `(A -> B) -> C` (one
-    precedence level, left-associative), which surprises readers who expect the
-    right-associative reading of logic textbooks.
-    """
-    out: list[str] = []
-    stack: list[object] = [f]
-    while stack:
-        g = stack.pop()
-        if isinstance(g, st.Binary):
-            if g.chain:
-                out.append(
-                    f"{g.span}: warning: `{g.left.op} ... {g.op}` chain read left to right, "
-                    f"as `(... {g.left.op} ...) {g.op} ...` (the DEC reasoner's grammar); "
-                    "add parentheses to say which you mean"
-                )
-            stack.extend((g.left, g.right))
-        elif isinstance(g, st.Not):
-            stack.append(g.operand)
-        elif isinstance(g, st.Quant):
-            stack.append(g.body)
-    return out

@@ -6,6 +6,7 @@ import time as _time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
+from seecer.dec.check import build_domain
 from seecer.dec.domain import Domain
 from seecer.dec.encode import Encoding, encode
 from seecer.dec.loader import FOUNDATIONS_DIR, load_program
@@ -30,7 +31,7 @@ def load_domain(path: str, include_dirs: Sequence[str] = ()) -> Domain:
         traj = FOUNDATIONS_DIR / "ECTraj.e"
         statements.extend(parse_file(traj).statements)
         files.append(str(traj))
-    return Domain.from_statements(statements, files)
+    return build_domain(statements, files)
 
 
 def _uses_trajectories(statements) -> bool:
