@@ -13,10 +13,9 @@ on bad arguments (`(car 5)`) stays a run-time error of the plan; no handler sees
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 from seecer.cpl import core as c
 from seecer.cpl import designators, lambdalist
+from seecer.cpl.context import ExpansionContext
 from seecer.cpl.forms import Form, Keyword, SList, String, Symbol, head_name, show
 from seecer.cpl.lispnatives import register
 from seecer.cpl.lowering import datum, error, let, nargs, slist, symbol
@@ -25,11 +24,8 @@ from seecer.cpl.scope import Scope
 from seecer.cpl.specials import SPECIALS, Special, special
 from seecer.cpl.values import condition_type
 
-if TYPE_CHECKING:
-    from seecer.cpl.expand import Expander
 
-
-def _body(ex: Expander, forms: tuple[Form, ...], scope: Scope, where: Form) -> c.Expr:
+def _body(ex: ExpansionContext, forms: tuple[Form, ...], scope: Scope, where: Form) -> c.Expr:
     return ex.body(forms, scope, where)
 
 
@@ -41,7 +37,7 @@ def _is_nil(form: Form) -> bool:
 
 
 def _local_function(
-    ex: Expander, definition: Form, scope: Scope, body_scope: Scope
+    ex: ExpansionContext, definition: Form, scope: Scope, body_scope: Scope
 ) -> tuple[str, c.Lambda]:
     items = slist(definition, "a local function (name lambda-list body...)").items
     if len(items) < 2:
@@ -58,7 +54,7 @@ def _local_function(
 
 
 @special("FLET", "LABELS")
-def _flet(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _flet(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     args = nargs(form, 1, None)
     definitions = () if _is_nil(args[0]) else slist(args[0], "a list of local functions").items
     recursive = head_name(form) == "LABELS"
@@ -86,24 +82,24 @@ def _flet(ex: Expander, form: SList, scope: Scope) -> c.Expr:
 
 
 @special("VALUES")
-def _values(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _values(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     return c.Values(c.Call("LIST", ex.exprs(form.items[1:], scope), form.span), form.span)
 
 
 @special("VALUES-LIST")
-def _values_list(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _values_list(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     (arg,) = nargs(form, 1, 1)
     return c.Values(ex.expr(arg, scope), form.span)
 
 
 @special("MULTIPLE-VALUE-LIST")
-def _mv_list(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _mv_list(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     (arg,) = nargs(form, 1, 1)
     return c.MultipleValueList(ex.expr(arg, scope), form.span)
 
 
 @special("NTH-VALUE")
-def _nth_value(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _nth_value(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     n, arg = nargs(form, 2, 2)
     values = c.MultipleValueList(ex.expr(arg, scope), form.span)
     index = ex.expr(n, scope)
@@ -121,7 +117,7 @@ def _nth(i: int, value: c.Expr, where: Form) -> c.Expr:
 
 
 @special("MULTIPLE-VALUE-BIND")
-def _mv_bind(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _mv_bind(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     args = nargs(form, 2, None)
     names = () if _is_nil(args[0]) else slist(args[0], "a list of variables").items
     sp = form.span
@@ -135,7 +131,7 @@ def _mv_bind(ex: Expander, form: SList, scope: Scope) -> c.Expr:
 
 
 @special("MULTIPLE-VALUE-CALL")
-def _mv_call(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _mv_call(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     args = nargs(form, 1, None)
     sp = form.span
     lists = tuple(c.MultipleValueList(ex.expr(a, scope), sp) for a in args[1:])
@@ -143,7 +139,7 @@ def _mv_call(ex: Expander, form: SList, scope: Scope) -> c.Expr:
 
 
 @special("MULTIPLE-VALUE-PROG1")
-def _mv_prog1(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _mv_prog1(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     args = nargs(form, 1, None)
     sp = form.span
     tmp = ex.fresh("VALUES")
@@ -153,20 +149,20 @@ def _mv_prog1(ex: Expander, form: SList, scope: Scope) -> c.Expr:
 
 
 @special("PROG1")
-def _prog1(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _prog1(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     args = nargs(form, 1, None)
     return _first_of(ex, args[0], args[1:], scope, form)
 
 
 @special("PROG2")
-def _prog2(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _prog2(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     args = nargs(form, 2, None)
     second = _first_of(ex, args[1], args[2:], scope, form)
     return c.Seq((ex.expr(args[0], scope), second), form.span)
 
 
 def _first_of(
-    ex: Expander, first: Form, rest: tuple[Form, ...], scope: Scope, form: SList
+    ex: ExpansionContext, first: Form, rest: tuple[Form, ...], scope: Scope, form: SList
 ) -> c.Expr:
     sp = form.span
     tmp = ex.fresh("PROG1")
@@ -175,7 +171,7 @@ def _first_of(
 
 
 @special("DESTRUCTURING-BIND")
-def _destructuring_bind(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _destructuring_bind(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     args = nargs(form, 2, None)
     ll = lambdalist.parse(args[0], "destructuring")
     tmp = ex.fresh("LIST")
@@ -185,13 +181,13 @@ def _destructuring_bind(ex: Expander, form: SList, scope: Scope) -> c.Expr:
 
 
 @special("APPLY")
-def _apply(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _apply(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     args = nargs(form, 2, None)
     fn = _function_value(ex, args[0], scope)
     return c.Apply(fn, ex.exprs(args[1:], scope), form.span)
 
 
-def _function_value(ex: Expander, form: Form, scope: Scope) -> c.Expr:
+def _function_value(ex: ExpansionContext, form: Form, scope: Scope) -> c.Expr:
     """A function argument; `'name` of a known function means `#'name`."""
     if head_name(form) == "QUOTE" and isinstance(form, SList) and len(form.items) == 2:
         name = form.items[1]
@@ -201,7 +197,7 @@ def _function_value(ex: Expander, form: Form, scope: Scope) -> c.Expr:
 
 
 @special("THE")
-def _the(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _the(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     """`(the type form)`, or CRAM's `(desig:the kind property...)`."""
     if designators.is_designator_form(form):
         return designators.designator(ex, form, scope)
@@ -210,12 +206,12 @@ def _the(ex: Expander, form: SList, scope: Scope) -> c.Expr:
 
 
 @special("LOCALLY")
-def _locally(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _locally(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     return _body(ex, form.items[1:], scope, form)
 
 
 @special("UNWIND-PROTECT")
-def _unwind_protect(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _unwind_protect(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     args = nargs(form, 1, None)
     cleanup = _body(ex, args[1:], scope, form)
     return c.UnwindProtect(ex.expr(args[0], scope), cleanup, form.span)
@@ -225,7 +221,7 @@ def _unwind_protect(ex: Expander, form: SList, scope: Scope) -> c.Expr:
 
 
 @special("HANDLER-CASE")
-def _handler_case(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _handler_case(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     """Run the form; the first clause whose type matches a signalled condition runs
     after unwinding (outside any handler), with the condition bound to its variable."""
     args = nargs(form, 1, None)
@@ -282,7 +278,7 @@ def _handler_case(ex: Expander, form: SList, scope: Scope) -> c.Expr:
 
 
 @special("IGNORE-ERRORS")
-def _ignore_errors(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _ignore_errors(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     sp = form.span
     body = SList((Symbol("PROGN", None, sp), *form.items[1:]), sp)
     c_ = Symbol("%CONDITION", None, sp)
@@ -298,7 +294,7 @@ def _ignore_errors(ex: Expander, form: SList, scope: Scope) -> c.Expr:
 
 
 @special("ERROR")
-def _error(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _error(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     args = nargs(form, 1, None)
     # A message is formatted from concrete arguments; a condition's initargs (and so
     # its slots) may stay symbolic.
@@ -308,13 +304,13 @@ def _error(ex: Expander, form: SList, scope: Scope) -> c.Expr:
 
 
 @special("WARN")
-def _warn(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _warn(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     args = nargs(form, 1, None)
     return c.Seq((*ex.exprs(args, scope), c.NIL), form.span)
 
 
 @special("ASSERT")
-def _assert(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _assert(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     args = nargs(form, 1, None)
     sp = form.span
     if len(args) > 2:
@@ -326,7 +322,7 @@ def _assert(ex: Expander, form: SList, scope: Scope) -> c.Expr:
 
 
 @special("CHECK-TYPE")
-def _check_type(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _check_type(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     args = nargs(form, 2, 3)
     sp = form.span
     value = ex.expr(args[0], scope)
@@ -336,7 +332,7 @@ def _check_type(ex: Expander, form: SList, scope: Scope) -> c.Expr:
 
 
 @special("TYPECASE", "ETYPECASE", "CTYPECASE")
-def _typecase(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _typecase(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     args = nargs(form, 1, None)
     sp = form.span
     tmp = ex.fresh("KEY")
@@ -364,7 +360,7 @@ _ORIGINAL_FORMAT = SPECIALS["FORMAT"]
 
 
 @special("FORMAT")
-def _format(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _format(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     """`format` to T, NIL, a stream variable, `*standard-output*` or a string stream."""
     args = nargs(form, 2, None)
     dest = args[0]
@@ -376,7 +372,7 @@ def _format(ex: Expander, form: SList, scope: Scope) -> c.Expr:
 
 
 def _write(
-    ex: Expander, dest: c.Expr, control_args: tuple[Form, ...], scope: Scope, form: Form
+    ex: ExpansionContext, dest: c.Expr, control_args: tuple[Form, ...], scope: Scope, form: Form
 ) -> c.Expr:
     sp = form.span
     tmp = ex.fresh("STREAM")
@@ -392,7 +388,7 @@ def _write(
 
 
 def _stream_output(control: str, returns_arg: bool) -> Special:
-    def expand(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+    def expand(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
         args = nargs(form, 0 if not returns_arg else 1, 2 if returns_arg else 1)
         sp = form.span
         value = args[0] if returns_arg else None
@@ -421,7 +417,7 @@ for _name, _control, _returns in (
 
 
 @special("WITH-OUTPUT-TO-STRING")
-def _with_output_to_string(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _with_output_to_string(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     args = nargs(form, 1, None)
     spec = slist(args[0], "(var)").items
     if len(spec) != 1:
@@ -443,7 +439,7 @@ def _with_output_to_string(ex: Expander, form: SList, scope: Scope) -> c.Expr:
     "WITH-PROCESS-MODULES-RUNNING",
     "TOP-LEVEL",
 )
-def _wrapper(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _wrapper(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     """Wrappers that set up the robot or the task tree: the body runs as it is."""
     args = form.items[1:]
     if head_name(form) in _SETUP_ARGUMENT:
@@ -456,7 +452,7 @@ _SETUP_ARGUMENT = ("WITH-PROJECTION-ENVIRONMENT", "WITH-PROCESS-MODULES-RUNNING"
 
 
 @special("NAMED-TOP-LEVEL")
-def _named_top_level(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _named_top_level(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     args = nargs(form, 1, None)
     return _body(ex, args[1:], scope, form)
 
@@ -474,7 +470,7 @@ def _untag(form: Form, tags: list[Form]) -> Form:
 
 
 @special("WITH-TAGS")
-def _with_tags(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _with_tags(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     """`cpl:with-tags`: `(:tag name body...)` runs its body; the names are bound (NIL:
     seecer has no task objects to suspend or inspect)."""
     tags: list[Form] = []
@@ -535,7 +531,7 @@ register("WAIT-FOR", _wait_for, 1, 3)
 
 
 @special("WAIT-FOR")
-def _wait_for_form(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _wait_for_form(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     """`(wait-for fluent)`: returns at once when the fluent is true; when it is false
     nothing in a sequential run could make it true, so that is a run-time error."""
     args = nargs(form, 1, 3)
@@ -561,7 +557,7 @@ def _wait_for_form(ex: Expander, form: SList, scope: Scope) -> c.Expr:
     "WITH-TASK-SUSPENDED",
     "SUSPEND-PROTECTED",
 )
-def _concurrent(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _concurrent(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     name = head_name(form)
     raise error(
         f"{name} is not supported: it needs fluents that change while the plan runs,"

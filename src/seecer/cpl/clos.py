@@ -21,9 +21,10 @@ ordinary `defun` forms over the `lispnatives` instance helpers.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from seecer.cpl import core as c
+from seecer.cpl.context import ExpansionContext
 from seecer.cpl.forms import Form, Keyword, SList, String, Symbol, show
 from seecer.cpl.lispnatives import Instance, LispClass, class_precedence, register
 from seecer.cpl.lowering import datum, error, nargs, slist, symbol
@@ -32,9 +33,6 @@ from seecer.cpl.scope import Scope
 from seecer.cpl.specials import special
 from seecer.cpl.values import CONDITION_PARENTS, Failure, lisp_text
 from seecer.errors import Span
-
-if TYPE_CHECKING:
-    from seecer.cpl.expand import Expander
 
 NEXT = "%NEXT-METHODS"
 ARGS = "%METHOD-ARGS"
@@ -88,7 +86,7 @@ def function_name(form: Form) -> str:
 # ---------------------------------------------------------------- defclass
 
 
-def defclass(ex: Expander, form: SList) -> list[Form]:
+def defclass(ex: ExpansionContext, form: SList) -> list[Form]:
     args = nargs(form, 3, None)
     sp = form.span
     name = symbol(args[0], "a class name").name
@@ -153,7 +151,7 @@ def _slot(spec: Form) -> tuple[str, list[tuple[str, Form]]]:
     return name, [(_keyword(k), v) for k, v in zip(rest[::2], rest[1::2], strict=True)]
 
 
-def _precedence(ex: Expander, name: str, supers: list[str], root: str) -> tuple[str, ...]:
+def _precedence(ex: ExpansionContext, name: str, supers: list[str], root: str) -> tuple[str, ...]:
     walk: list[str] = [name]
     for s in supers:
         parent = ex.lang.classes.get(s)
@@ -207,7 +205,7 @@ def _constructor(cls: LispClass, sp: Span) -> Form:
 # ---------------------------------------------------------------- defgeneric / defmethod
 
 
-def defgeneric(ex: Expander, form: SList) -> list[Form]:
+def defgeneric(ex: ExpansionContext, form: SList) -> list[Form]:
     args = nargs(form, 2, None)
     name = function_name(args[0])
     ll = _items(args[1], "parameters")
@@ -229,7 +227,7 @@ def _is_kw(form: Form, name: str) -> bool:
     return isinstance(form, Keyword) and form.name == name
 
 
-def _generic(ex: Expander, name: str, required: int, where: Form) -> Generic:
+def _generic(ex: ExpansionContext, name: str, required: int, where: Form) -> Generic:
     generic = ex.lang.generics.get(name)
     if generic is None:
         generic = Generic(name, required, span=where.span)
@@ -241,7 +239,7 @@ def _generic(ex: Expander, name: str, required: int, where: Form) -> Generic:
     return generic
 
 
-def defmethod(ex: Expander, form: SList) -> list[Form]:
+def defmethod(ex: ExpansionContext, form: SList) -> list[Form]:
     args = nargs(form, 2, None)
     name = function_name(args[0])
     rest = list(args[1:])
@@ -284,7 +282,7 @@ def _required(ll: tuple[Form, ...]) -> list[Form]:
 
 
 def _method(
-    ex: Expander,
+    ex: ExpansionContext,
     name: str,
     params: list[tuple[Form, Form | None]],
     tail: list[Form],
@@ -309,7 +307,7 @@ def _method(
     return lst(sym("DEFUN", span), sym(fname, span), lambda_list, *doc_free, span=span)
 
 
-def _specializer(ex: Expander, form: Form | None) -> tuple[str, Any] | None:
+def _specializer(ex: ExpansionContext, form: Form | None) -> tuple[str, Any] | None:
     if form is None:
         return None
     if isinstance(form, Symbol):
@@ -328,7 +326,7 @@ def _specializer(ex: Expander, form: Form | None) -> tuple[str, Any] | None:
     raise error(f"unsupported specializer {show(form)}", form)
 
 
-def generic_functions(ex: Expander) -> list[Form]:
+def generic_functions(ex: ExpansionContext) -> list[Form]:
     """The dispatching defuns of every generic (after all methods are known)."""
     out: list[Form] = []
     for generic in ex.lang.generics.values():
@@ -431,7 +429,7 @@ register("%NEXT-METHOD", _call_next, 2, 2, frozenset({0}))
 # ---------------------------------------------------------------- defstruct
 
 
-def defstruct(ex: Expander, form: SList) -> list[Form]:
+def defstruct(ex: ExpansionContext, form: SList) -> list[Form]:
     args = nargs(form, 1, None)
     sp = form.span
     head = args[0]
@@ -575,7 +573,7 @@ def _string_of(form: Form) -> str:
 # ---------------------------------------------------------------- define-condition
 
 
-def define_condition(ex: Expander, form: SList) -> list[Form]:
+def define_condition(ex: ExpansionContext, form: SList) -> list[Form]:
     args = nargs(form, 2, None)
     sp = form.span
     name = symbol(args[0], "a condition name").name
@@ -619,7 +617,7 @@ register("%CONDITION-SLOT", _condition_slot, 2, 3)
 
 
 @special("%CLASS")
-def _class(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _class(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     (name,) = nargs(form, 1, 1)
     cls = ex.lang.classes.get(symbol(name, "a class name").name)
     if cls is None:
@@ -628,7 +626,7 @@ def _class(ex: Expander, form: SList, scope: Scope) -> c.Expr:
 
 
 @special("%GENERIC")
-def _generic_ref(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _generic_ref(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     (name,) = nargs(form, 1, 1)
     generic = ex.lang.generics.get(symbol(name, "a name").name)
     if generic is None:
@@ -637,7 +635,7 @@ def _generic_ref(ex: Expander, form: SList, scope: Scope) -> c.Expr:
 
 
 @special("MAKE-INSTANCE")
-def _make_instance(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _make_instance(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     """`(make-instance 'class initargs...)` of a class defined in the program calls its
     constructor; any other make-instance (a class of an unread file, a computed class)
     is a call of the undefined function MAKE-INSTANCE, like any function seecer does
@@ -656,7 +654,7 @@ def _make_instance(ex: Expander, form: SList, scope: Scope) -> c.Expr:
 
 
 @special("CALL-NEXT-METHOD")
-def _call_next_method(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _call_next_method(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     if NEXT not in scope.vars:
         raise error("CALL-NEXT-METHOD outside a method", form)
     sp = form.span
@@ -674,7 +672,7 @@ def _call_next_method(ex: Expander, form: SList, scope: Scope) -> c.Expr:
 
 
 @special("NEXT-METHOD-P")
-def _next_method_p(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _next_method_p(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     nargs(form, 0, 0)
     if NEXT not in scope.vars:
         raise error("NEXT-METHOD-P outside a method", form)

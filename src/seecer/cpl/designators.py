@@ -18,10 +18,11 @@ at run time by `%DESIG-SPLICE`.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from seecer.cpl import core as c
 from seecer.cpl.builtins import BUILTINS
+from seecer.cpl.context import ExpansionContext
 from seecer.cpl.forms import Form, Keyword, Number, SList, String, Symbol, head_name, show
 from seecer.cpl.lispnatives import register
 from seecer.cpl.lowering import error, nargs, symbol
@@ -29,9 +30,6 @@ from seecer.cpl.natives import NativeError, as_list
 from seecer.cpl.scope import Scope
 from seecer.cpl.specials import SPECIALS, special
 from seecer.cpl.values import DesignatorValue, lisp_text
-
-if TYPE_CHECKING:
-    from seecer.cpl.expand import Expander
 
 QUANTIFIERS = ("A", "AN", "ALL", "THE")
 MAX_WHEN = 4  # when clauses in one designator (2^n variants)
@@ -46,7 +44,7 @@ def is_designator_form(form: Form) -> bool:
 
 
 @special("A", "AN", "ALL")
-def designator(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def designator(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     args = nargs(form, 1, None)
     kind = symbol(args[0], "a designator kind").name.lower()
     if kind not in c.DESIGNATOR_KINDS:
@@ -106,7 +104,7 @@ def _choose(whens: list[tuple[str, c.Expr]], chosen: list[bool], variant: Any, s
     return c.If(test, then, else_, sp)
 
 
-def _property(ex: Expander, prop: Form, scope: Scope) -> tuple[str, c.Expr]:
+def _property(ex: ExpansionContext, prop: Form, scope: Scope) -> tuple[str, c.Expr]:
     if not isinstance(prop, SList):
         raise error(f"designator property must be (key value), got {show(prop)}", prop)
     items = prop.items
@@ -115,7 +113,7 @@ def _property(ex: Expander, prop: Form, scope: Scope) -> tuple[str, c.Expr]:
     return items[0].name, value(ex, items[1], scope)
 
 
-def value(ex: Expander, form: Form, scope: Scope) -> c.Expr:
+def value(ex: ExpansionContext, form: Form, scope: Scope) -> c.Expr:
     """A property value read as CRAM reads it (see the module docstring)."""
     sp = form.span
     if isinstance(form, Symbol):
@@ -135,7 +133,7 @@ def value(ex: Expander, form: Form, scope: Scope) -> c.Expr:
     return c.Call("LIST", tuple(parts), sp)
 
 
-def _is_code(ex: Expander, form: Form, scope: Scope) -> bool:
+def _is_code(ex: ExpansionContext, form: Form, scope: Scope) -> bool:
     """A list whose head is a function, macro or special form seecer knows is a call
     (CRAM would read it as data, but plans written for seecer call functions there).
 
@@ -157,7 +155,7 @@ def _is_code(ex: Expander, form: Form, scope: Scope) -> bool:
     return known and not _bad_arity_inside(ex, form, scope)
 
 
-def _bad_arity_inside(ex: Expander, form: Form, scope: Scope, depth: int = 0) -> bool:
+def _bad_arity_inside(ex: ExpansionContext, form: Form, scope: Scope, depth: int = 0) -> bool:
     """Whether `form` or a list in it calls a global function with the wrong number of
     arguments (quoted lists and nested designators are not looked into)."""
     if not isinstance(form, SList) or not form.items or depth > 50:

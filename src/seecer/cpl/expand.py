@@ -19,10 +19,7 @@ from seecer.cpl.language import LangState, normalize
 from seecer.cpl.lowering import error, let, nargs, seq, symbol
 from seecer.cpl.scope import Scope
 from seecer.cpl.specials import SPECIALS
-
-DEFUNS = ("DEFUN", "DEF-CRAM-FUNCTION", "DEF-TOP-LEVEL-CRAM-FUNCTION")
-GLOBAL_DEFS = ("DEFPARAMETER", "DEFVAR", "DEFCONSTANT")
-IGNORED_TOPLEVEL = ("IN-PACKAGE", "DEFPACKAGE", "DECLAIM")
+from seecer.cpl.toplevel import DEFUNS, GLOBAL_DEFS, IGNORED
 
 
 def expand_program(forms: Sequence[Form]) -> c.Program:
@@ -91,7 +88,7 @@ class Expander:
                 args = nargs(form, 1, 3)
                 gname = symbol(args[0], "a variable name").name
                 self.globals.add(gname)
-            elif name not in IGNORED_TOPLEVEL:
+            elif name not in IGNORED:
                 raise error(f"unsupported top-level form {show(form)}", form)
         functions: dict[str, c.FunctionDef] = {}
         globals_: list[c.GlobalDef] = []

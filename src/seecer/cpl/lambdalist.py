@@ -14,15 +14,13 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Union
+from typing import Union
 
 from seecer.cpl import core as c
+from seecer.cpl.context import ExpansionContext
 from seecer.cpl.forms import Form, Keyword, SList, Symbol, show
 from seecer.cpl.lowering import error, symbol
 from seecer.cpl.scope import Scope
-
-if TYPE_CHECKING:
-    from seecer.cpl.expand import Expander
 
 Pattern = Union[Symbol, "LambdaList"]
 
@@ -239,7 +237,7 @@ def arity(ll: LambdaList) -> c.Params:
 
 
 def lower(
-    ex: Expander, ll: LambdaList, scope: Scope, fname: str
+    ex: ExpansionContext, ll: LambdaList, scope: Scope, fname: str
 ) -> tuple[c.Params, Scope, list[tuple[str, c.Expr]]]:
     """Bind an ordinary lambda list: the core parameters, the scope of the body and
     the prologue bindings that take the hidden `&rest` list apart."""
@@ -268,7 +266,7 @@ def lower(
 
 
 def destructure(
-    ex: Expander,
+    ex: ExpansionContext,
     ll: LambdaList,
     var: str,
     scope: Scope,

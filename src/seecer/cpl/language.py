@@ -14,20 +14,15 @@ Importing this module registers the special forms of `clforms.py` and `places.py
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
 
 from seecer.cpl import clforms, clos, designators, macros, places, prelude, roslisp  # noqa: F401
 from seecer.cpl import core as c
+from seecer.cpl.context import ExpansionContext
 from seecer.cpl.forms import Form, SList, Symbol, head_name
 from seecer.cpl.lispnatives import LispClass
 from seecer.cpl.lowering import error
 from seecer.cpl.scope import Scope
-
-if TYPE_CHECKING:
-    from seecer.cpl.expand import Expander
-
-_DEFUNS = ("DEFUN", "DEF-CRAM-FUNCTION", "DEF-TOP-LEVEL-CRAM-FUNCTION")
-_IGNORED = ("DEFTYPE", "DECLAIM", "PROCLAIM")
+from seecer.cpl.toplevel import DEFUNS, IGNORED
 
 
 @dataclass
@@ -41,7 +36,7 @@ class LangState:
     local_params: dict[str, c.Params] = field(default_factory=dict)
     macro_depth: int = 0
 
-    def head(self, ex: Expander, head: Symbol, form: SList, scope: Scope) -> c.Expr | None:
+    def head(self, ex: ExpansionContext, head: Symbol, form: SList, scope: Scope) -> c.Expr | None:
         """A call of a local function or a macro, expanded; None for anything else."""
         local = scope.functions.get(head.name)
         if local is not None:
@@ -57,7 +52,7 @@ class LangState:
         return None
 
 
-def normalize(ex: Expander, forms: list[Form]) -> list[Form]:
+def normalize(ex: ExpansionContext, forms: list[Form]) -> list[Form]:
     """The program's top-level forms as defuns and globals (see the module docstring)."""
     out: list[Form] = []
     for form in forms:
@@ -66,7 +61,7 @@ def normalize(ex: Expander, forms: list[Form]) -> list[Form]:
     return prelude.definitions(out) + out
 
 
-def _toplevel(ex: Expander, form: Form, out: list[Form]) -> None:
+def _toplevel(ex: ExpansionContext, form: Form, out: list[Form]) -> None:
     name = head_name(form)
     if not isinstance(form, SList) or name is None:
         out.append(form)
@@ -99,9 +94,9 @@ def _toplevel(ex: Expander, form: Form, out: list[Form]) -> None:
         out.extend(clos.defstruct(ex, form))
     elif name == "DEFINE-CONDITION":
         out.extend(clos.define_condition(ex, form))
-    elif name in _DEFUNS and len(form.items) > 1 and isinstance(form.items[1], SList):
+    elif name in DEFUNS and len(form.items) > 1 and isinstance(form.items[1], SList):
         # (defun (setf name) (value args...) body)
         renamed = Symbol(clos.function_name(form.items[1]), None, form.items[1].span)
         out.append(SList((form.items[0], renamed, *form.items[2:]), form.span))
-    elif name not in _IGNORED:
+    elif name not in IGNORED:
         out.append(form)

@@ -11,16 +11,13 @@ block.  A bare `(loop form...)` loops forever (until `return`).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
 
 from seecer.cpl import core as c
+from seecer.cpl.context import ExpansionContext
 from seecer.cpl.forms import Form, Keyword, SList, Symbol, show
 from seecer.cpl.lowering import and_, error, let, seq, symbol
 from seecer.cpl.scope import Scope
 from seecer.errors import Span
-
-if TYPE_CHECKING:
-    from seecer.cpl.expand import Expander
 
 ITERATION = {"FOR", "AS", "WITH", "REPEAT"}
 ACCUMULATE = {
@@ -73,7 +70,7 @@ class _LoopState:
     default: c.Expr | None = None  # the result without accumulation (T after ALWAYS)
 
 
-def expand_loop(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def expand_loop(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     """Lower a `loop` form."""
     sp = form.span
     items = form.items[1:]
@@ -108,7 +105,7 @@ def _pattern_parts(pattern: Form, value: c.Expr) -> list[tuple[Symbol, c.Expr]]:
 class _Parser:
     """Walks the clause list of one extended loop."""
 
-    def __init__(self, ex: Expander, form: SList, items: tuple[Form, ...], st: _LoopState):
+    def __init__(self, ex: ExpansionContext, form: SList, items: tuple[Form, ...], st: _LoopState):
         self.ex = ex
         self.form = form
         self.items = items

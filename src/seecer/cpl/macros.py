@@ -12,18 +12,16 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from fractions import Fraction
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from seecer.cpl import core as c
 from seecer.cpl import lambdalist
+from seecer.cpl.context import ExpansionContext
 from seecer.cpl.errors import CplError
 from seecer.cpl.forms import Form, Keyword, Number, SList, String, Symbol
 from seecer.cpl.lowering import datum, error, let, nargs, symbol
 from seecer.cpl.scope import Scope
 from seecer.errors import Span
-
-if TYPE_CHECKING:
-    from seecer.cpl.expand import Expander
 
 MAX_DEPTH = 200  # nested expansions before a macro is taken to expand forever
 
@@ -36,7 +34,7 @@ class Macro:
     function: c.FunctionDef
 
 
-def define(ex: Expander, form: SList) -> Macro:
+def define(ex: ExpansionContext, form: SList) -> Macro:
     """Compile `(defmacro name lambda-list body...)`."""
     args = nargs(form, 2, None)
     name = symbol(args[0], "a macro name").name
@@ -61,7 +59,7 @@ def define(ex: Expander, form: SList) -> Macro:
     return Macro(name, fn)
 
 
-def expand(ex: Expander, macro: Macro, form: SList) -> Form:
+def expand(ex: ExpansionContext, macro: Macro, form: SList) -> Form:
     """The expansion of one call of `macro`, located at the call."""
     from seecer.cpl.interp import CplFailure, Interpreter
 
@@ -79,7 +77,7 @@ def expand(ex: Expander, macro: Macro, form: SList) -> Form:
     return to_form(value, form.span, macro.name)
 
 
-def expand_in(ex: Expander, macro: Macro, form: SList, scope: Scope) -> c.Expr:
+def expand_in(ex: ExpansionContext, macro: Macro, form: SList, scope: Scope) -> c.Expr:
     """Expand a macro call and the expansion (depth-limited)."""
     expansion = expand(ex, macro, form)
     ex.lang.macro_depth += 1

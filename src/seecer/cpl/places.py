@@ -14,18 +14,15 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
 from seecer.cpl import core as c
 from seecer.cpl.builtins import BUILTINS
 from seecer.cpl.clos import setf_name
+from seecer.cpl.context import ExpansionContext
 from seecer.cpl.forms import Form, SList, Symbol, head_name, show
 from seecer.cpl.lowering import error, let, nargs, seq, symbol
 from seecer.cpl.scope import Scope
 from seecer.cpl.specials import SPECIALS, special
-
-if TYPE_CHECKING:
-    from seecer.cpl.expand import Expander
 
 
 @dataclass
@@ -51,7 +48,7 @@ _MUTABLE = {
 }
 
 
-def place(ex: Expander, form: Form, scope: Scope) -> Place:
+def place(ex: ExpansionContext, form: Form, scope: Scope) -> Place:
     """The place `form` denotes (a located error when it is not one)."""
     sp = form.span
     if isinstance(form, Symbol):
@@ -92,7 +89,7 @@ def place(ex: Expander, form: Form, scope: Scope) -> Place:
     return _unknown_place(ex, form, scope)
 
 
-def _unknown_place(ex: Expander, form: SList, scope: Scope) -> Place:
+def _unknown_place(ex: ExpansionContext, form: SList, scope: Scope) -> Place:
     """`(setf (f args...) v)` of a function no file defines (`btr:joint-state`): reading
     calls `f`, writing calls its setf function `%SETF-F`, both functions seecer does
     not know (externals, once those exist)."""
@@ -114,7 +111,7 @@ def _unknown_place(ex: Expander, form: SList, scope: Scope) -> Place:
     return Place(temps, lambda: ex.call(head, arg_forms, inner, form), write)
 
 
-def _list_part(ex: Expander, form: SList, head: str, scope: Scope) -> Place:
+def _list_part(ex: ExpansionContext, form: SList, head: str, scope: Scope) -> Place:
     sp = form.span
     if head == "NTH":
         index_form, inner_form = nargs(form, 2, 2)
@@ -158,7 +155,7 @@ def _list_part(ex: Expander, form: SList, head: str, scope: Scope) -> Place:
 
 
 @special("SETF", "SETQ", "PSETF")
-def _setf(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _setf(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     args = form.items[1:]
     name = head_name(form)
     if len(args) % 2:
@@ -175,7 +172,7 @@ def _setf(ex: Expander, form: SList, scope: Scope) -> c.Expr:
 
 
 @special("PUSH")
-def _push(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _push(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     item, target = nargs(form, 2, 2)
     sp = form.span
     p = place(ex, target, scope)
@@ -187,7 +184,7 @@ def _push(ex: Expander, form: SList, scope: Scope) -> c.Expr:
 
 
 @special("PUSHNEW")
-def _pushnew(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _pushnew(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     args = nargs(form, 2, None)
     item, target, options = args[0], args[1], args[2:]
     sp = form.span
@@ -205,7 +202,7 @@ def _pushnew(ex: Expander, form: SList, scope: Scope) -> c.Expr:
 
 
 @special("POP")
-def _pop(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _pop(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     (target,) = nargs(form, 1, 1)
     sp = form.span
     p = place(ex, target, scope)
@@ -215,7 +212,7 @@ def _pop(ex: Expander, form: SList, scope: Scope) -> c.Expr:
 
 
 @special("INCF", "DECF")
-def _incf(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _incf(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     args = nargs(form, 1, 2)
     sp = form.span
     p = place(ex, args[0], scope)

@@ -11,17 +11,15 @@ mentions, directly or through other prelude definitions, and does not define its
 from __future__ import annotations
 
 from functools import cache
-from typing import TYPE_CHECKING
 
 from seecer.cpl import core as c
+from seecer.cpl.context import ExpansionContext
 from seecer.cpl.forms import Form, SList, Symbol, head_name
 from seecer.cpl.lowering import nargs
 from seecer.cpl.reader import read_text
 from seecer.cpl.scope import Scope
 from seecer.cpl.specials import special
-
-if TYPE_CHECKING:
-    from seecer.cpl.expand import Expander
+from seecer.cpl.toplevel import DEFUNS, GLOBAL_DEFS
 
 PRELUDE = """
 (defconstant pi 3.141592653589793d0)
@@ -201,7 +199,7 @@ def _defined(forms: list[Form]) -> set[str]:
     names = set()
     for form in forms:
         if isinstance(form, SList) and len(form.items) > 1 and isinstance(form.items[1], Symbol):
-            if head_name(form) in ("DEFUN", "DEFPARAMETER", "DEFVAR", "DEFCONSTANT"):
+            if head_name(form) in DEFUNS + GLOBAL_DEFS:
                 names.add(form.items[1].name)
     return names
 
@@ -227,7 +225,7 @@ def definitions(forms: list[Form]) -> list[Form]:
 
 
 @special(*(name for name in KEYED if name != "PUSHNEW"))
-def _keyed(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _keyed(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     """`(member x list)` is the builtin; with `:test` / `:key` the prelude function."""
     name = head_name(form)
     assert name is not None

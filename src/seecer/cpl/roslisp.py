@@ -10,16 +10,12 @@ from a ROS topic is to seecer.  The message is evaluated once, before the fields
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 from seecer.cpl import core as c
+from seecer.cpl.context import ExpansionContext
 from seecer.cpl.forms import Form, Keyword, SList, Symbol
 from seecer.cpl.lowering import error, nargs
 from seecer.cpl.scope import Scope
 from seecer.cpl.specials import special
-
-if TYPE_CHECKING:
-    from seecer.cpl.expand import Expander
 
 #: roslisp's accessor of a message field (external: no file read defines it)
 ACCESSOR = ("MSG-SLOT-VALUE", "ROSLISP")
@@ -43,7 +39,7 @@ def _fields(spec: Form) -> tuple[Symbol, list[Symbol]]:
 
 
 @special("WITH-FIELDS")
-def _with_fields(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _with_fields(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     args = nargs(form, 2, None)
     specs, message = args[0], args[1]
     if not isinstance(specs, SList):

@@ -6,11 +6,11 @@
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import TYPE_CHECKING
 
 from seecer.cpl import core as c
 from seecer.cpl import lambdalist
 from seecer.cpl.builtins import BUILTINS
+from seecer.cpl.context import ExpansionContext
 from seecer.cpl.forms import (
     QUASIQUOTE,
     UNQUOTE,
@@ -24,12 +24,10 @@ from seecer.cpl.forms import (
 )
 from seecer.cpl.lowering import and_, datum, error, let, nargs, seq, slist, symbol
 from seecer.cpl.scope import Scope
+from seecer.cpl.toplevel import TOP_LEVEL_ONLY
 from seecer.cpl.values import condition_type
 
-if TYPE_CHECKING:
-    from seecer.cpl.expand import Expander
-
-Special = Callable[["Expander", SList, Scope], c.Expr]
+Special = Callable[[ExpansionContext, SList, Scope], c.Expr]
 SPECIALS: dict[str, Special] = {}
 
 
@@ -44,7 +42,7 @@ def special(*names: str) -> Callable[[Special], Special]:
     return register
 
 
-def _body(ex: Expander, forms: tuple[Form, ...], scope: Scope, where: Form) -> c.Expr:
+def _body(ex: ExpansionContext, forms: tuple[Form, ...], scope: Scope, where: Form) -> c.Expr:
     return ex.body(forms, scope, where)
 
 
@@ -52,13 +50,13 @@ def _body(ex: Expander, forms: tuple[Form, ...], scope: Scope, where: Form) -> c
 
 
 @special("QUOTE")
-def _quote(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _quote(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     (arg,) = nargs(form, 1, 1)
     return c.Const(datum(arg), form.span)
 
 
 @special(QUASIQUOTE)
-def _quasiquote(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _quasiquote(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     (arg,) = nargs(form, 1, 1)
     return _qq(ex, arg, scope)
 
@@ -70,7 +68,7 @@ def _has_unquote(form: Form) -> bool:
     )
 
 
-def _qq(ex: Expander, form: Form, scope: Scope) -> c.Expr:
+def _qq(ex: ExpansionContext, form: Form, scope: Scope) -> c.Expr:
     """Backquote lowered to LIST / APPEND calls."""
     if not _has_unquote(form):
         return c.Const(datum(form), form.span)
@@ -105,12 +103,12 @@ def _qq(ex: Expander, form: Form, scope: Scope) -> c.Expr:
 
 
 @special(UNQUOTE, UNQUOTE_SPLICING)
-def _comma(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _comma(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     raise error("comma is not inside a backquote", form)
 
 
 @special("FUNCTION")
-def _function(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _function(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     (arg,) = nargs(form, 1, 1)
     if head_name(arg) == "LAMBDA":
         return ex.expr(arg, scope)
@@ -126,14 +124,14 @@ def _function(ex: Expander, form: SList, scope: Scope) -> c.Expr:
 
 
 @special("IF")
-def _if(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _if(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     args = nargs(form, 2, 3)
     else_ = ex.expr(args[2], scope) if len(args) == 3 else c.NIL
     return c.If(ex.expr(args[0], scope), ex.expr(args[1], scope), else_, form.span)
 
 
 @special("WHEN", "UNLESS")
-def _when(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _when(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     args = nargs(form, 1, None)
     test = ex.expr(args[0], scope)
     body = _body(ex, args[1:], scope, form)
@@ -143,7 +141,7 @@ def _when(ex: Expander, form: SList, scope: Scope) -> c.Expr:
 
 
 @special("COND")
-def _cond(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _cond(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     result: c.Expr = c.NIL
     for clause in reversed(form.items[1:]):
         items = slist(clause, "a cond clause (test form...)").items
@@ -162,7 +160,7 @@ def _cond(ex: Expander, form: SList, scope: Scope) -> c.Expr:
 
 
 @special("CASE", "ECASE")
-def _case(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _case(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     args = nargs(form, 1, None)
     tmp = ex.fresh("KEY")
     key = c.VarRef(tmp, form.span)
@@ -198,12 +196,12 @@ def _or_tests(tests: list[c.Expr], where: Form) -> c.Expr:
 
 
 @special("AND")
-def _and(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _and(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     return and_([ex.expr(a, scope) for a in form.items[1:]], form.span)
 
 
 @special("OR")
-def _or(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _or(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     args = form.items[1:]
     if not args:
         return c.Const(None, form.span)
@@ -216,12 +214,12 @@ def _or(ex: Expander, form: SList, scope: Scope) -> c.Expr:
 
 
 @special("PROGN")
-def _progn(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _progn(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     return _body(ex, form.items[1:], scope, form)
 
 
 @special("BLOCK")
-def _block(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _block(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     args = nargs(form, 1, None)
     name = None if _is_nil(args[0]) else symbol(args[0], "a block name").name
     inner = scope.with_block(name)
@@ -229,20 +227,20 @@ def _block(ex: Expander, form: SList, scope: Scope) -> c.Expr:
 
 
 @special("RETURN")
-def _return(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _return(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     args = nargs(form, 0, 1)
     return _return_to(ex, None, args, scope, form)
 
 
 @special("RETURN-FROM")
-def _return_from(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _return_from(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     args = nargs(form, 1, 2)
     name = None if _is_nil(args[0]) else symbol(args[0], "a block name").name
     return _return_to(ex, name, args[1:], scope, form)
 
 
 def _return_to(
-    ex: Expander, name: str | None, args: tuple[Form, ...], scope: Scope, form: SList
+    ex: ExpansionContext, name: str | None, args: tuple[Form, ...], scope: Scope, form: SList
 ) -> c.Expr:
     if name not in scope.blocks:
         what = "RETURN outside a loop or block NIL" if name is None else f"no block {name}"
@@ -274,7 +272,7 @@ def _bindings(form: Form) -> list[tuple[Form, Form | None]]:
 
 
 @special("LET", "LET*")
-def _let(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _let(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     args = nargs(form, 1, None)
     parallel = head_name(form) == "LET"
     inner = scope
@@ -296,14 +294,14 @@ def _let(ex: Expander, form: SList, scope: Scope) -> c.Expr:
 
 
 @special("LAMBDA")
-def _lambda(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _lambda(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     args = nargs(form, 1, None)
     params, inner, prologue = lambdalist.lower(ex, ex.lambda_list(args[0]), scope, "LAMBDA")
     return c.Lambda(params, let(prologue, _body(ex, args[1:], inner, form), form.span), form.span)
 
 
 @special("FUNCALL")
-def _funcall(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _funcall(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     args = nargs(form, 1, None)
     fn, rest = args[0], args[1:]
     if head_name(fn) == "FUNCTION" and isinstance(fn, SList) and len(fn.items) == 2:
@@ -314,7 +312,7 @@ def _funcall(ex: Expander, form: SList, scope: Scope) -> c.Expr:
 
 
 @special("MAPCAR")
-def _mapcar(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _mapcar(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     """Lowered to a loop that conses onto an accumulator, then REVERSE."""
     args = nargs(form, 2, None)
     fn, lists = args[0], args[1:]
@@ -373,7 +371,7 @@ def _mapcar(ex: Expander, form: SList, scope: Scope) -> c.Expr:
 
 
 @special("DOLIST")
-def _dolist(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _dolist(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     args = nargs(form, 1, None)
     spec = slist(args[0], "(var list [result])").items
     if not 2 <= len(spec) <= 3:
@@ -399,7 +397,7 @@ def _dolist(ex: Expander, form: SList, scope: Scope) -> c.Expr:
 
 
 @special("DOTIMES")
-def _dotimes(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _dotimes(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     args = nargs(form, 1, None)
     spec = slist(args[0], "(var count [result])").items
     if not 2 <= len(spec) <= 3:
@@ -423,7 +421,7 @@ def _dotimes(ex: Expander, form: SList, scope: Scope) -> c.Expr:
 
 
 @special("LOOP")
-def _loop(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _loop(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     from seecer.cpl.loopmacro import expand_loop
 
     return expand_loop(ex, form, scope)
@@ -433,37 +431,37 @@ def _loop(ex: Expander, form: SList, scope: Scope) -> c.Expr:
 
 
 @special("PERFORM")
-def _perform(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _perform(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     (arg,) = nargs(form, 1, 1)
     return c.Perform(ex.expr(arg, scope), form.span)
 
 
-def _children(ex: Expander, form: SList, scope: Scope) -> tuple[c.Expr, ...]:
+def _children(ex: ExpansionContext, form: SList, scope: Scope) -> tuple[c.Expr, ...]:
     return ex.exprs(form.items[1:], scope)
 
 
 @special("PAR")
-def _par(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _par(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     return c.Par(_children(ex, form, scope), form.span)
 
 
 @special("SEQ")
-def _seqplan(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _seqplan(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     return c.SeqPlan(_children(ex, form, scope), form.span)
 
 
 @special("PURSUE")
-def _pursue(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _pursue(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     return c.Pursue(_children(ex, form, scope), form.span)
 
 
 @special("TRY-IN-ORDER")
-def _try_in_order(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _try_in_order(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     return c.TryInOrder(_children(ex, form, scope), form.span)
 
 
 @special("WITH-FAILURE-HANDLING")
-def _wfh(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _wfh(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     args = nargs(form, 1, None)
     inner = scope.with_block(None)
     clauses: list[c.Handler] = []
@@ -487,7 +485,7 @@ def _wfh(ex: Expander, form: SList, scope: Scope) -> c.Expr:
 
 
 @special("RETRY")
-def _retry(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _retry(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     nargs(form, 0, 0)
     if not scope.in_handler:
         raise error("RETRY outside a WITH-FAILURE-HANDLING clause", form)
@@ -495,7 +493,7 @@ def _retry(ex: Expander, form: SList, scope: Scope) -> c.Expr:
 
 
 @special("WITH-RETRY-COUNTERS")
-def _with_retry_counters(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _with_retry_counters(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     """Counters become variables: `((tries 3)) body` is a Let of a fresh variable."""
     args = nargs(form, 1, None)
     bindings: list[tuple[str, c.Expr]] = []
@@ -511,7 +509,7 @@ def _with_retry_counters(ex: Expander, form: SList, scope: Scope) -> c.Expr:
 
 
 @special("DO-RETRY")
-def _do_retry(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _do_retry(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     """`(do-retry counter body...)`: if the counter is positive, decrement it and run body."""
     args = nargs(form, 1, None)
     sym = symbol(args[0], "a retry counter")
@@ -526,20 +524,20 @@ def _do_retry(ex: Expander, form: SList, scope: Scope) -> c.Expr:
 
 
 @special("FAIL")
-def _fail(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _fail(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     args = form.items[1:]
     condition = ex.expr(args[0], scope) if args else c.NIL
     return c.Fail(condition, ex.exprs(args[1:], scope), form.span)
 
 
 @special("PRINT")
-def _print(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _print(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     (arg,) = nargs(form, 1, 1)
     return c.Print("print", (ex.expr(arg, scope),), False, form.span)
 
 
 @special("FORMAT")
-def _format(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _format(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     args = nargs(form, 2, None)
     dest = args[0]
     if not isinstance(dest, Symbol) or dest.name not in ("T", "NIL"):
@@ -552,11 +550,11 @@ def _format(ex: Expander, form: SList, scope: Scope) -> c.Expr:
 # ---------------------------------------------------------------- misplaced
 
 
-@special("DEFUN", "DEF-CRAM-FUNCTION", "DEF-TOP-LEVEL-CRAM-FUNCTION", "DEFPARAMETER", "DEFVAR")
-def _toplevel_only(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+@special(*TOP_LEVEL_ONLY)
+def _toplevel_only(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     raise error(f"{head_name(form)} is only allowed at top level", form)
 
 
 @special("DECLARE")
-def _declare(ex: Expander, form: SList, scope: Scope) -> c.Expr:
+def _declare(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     raise error("DECLARE is only allowed at the start of a body", form)
