@@ -9,8 +9,10 @@
     seecer.report, seecer.api, seecer.cli on top
 
 Every import counts for the layers: at module level, inside functions (lazy imports)
-and under `if TYPE_CHECKING:`. The cycle check reads the imports that run when a module
-is imported (module level, not under TYPE_CHECKING, not inside a function).
+and under `if TYPE_CHECKING:`. The cycle checks read the imports that run: none may close
+a circle when a module is imported (module level, not under TYPE_CHECKING, not inside a
+function), and no circle may be closed through a lazy import beyond those listed. Each
+package's `__init__.py` docstring says the same.
 """
 
 from __future__ import annotations
@@ -46,6 +48,7 @@ RULES: dict[str, tuple[str, ...]] = {
     "seecer.cpl": (*_pkg("dec", "symex", "verify", "report"), *TOP),
     "seecer.symex": (*_pkg("dec", "verify", "report"), *TOP),
     "seecer.verify": (*_pkg("report"), *TOP),
+    "seecer.report": TOP,
 }
 
 
@@ -216,6 +219,14 @@ def test_the_allowed_edges_are_named_exceptions() -> None:
     assert all(forbidden(a, b) and reason for (a, b), reason in ALLOWED.items())
     assert not forbidden("seecer.verify.plan", "seecer.cpl.expand")
     assert forbidden("seecer.cpl.expand", "seecer.dec.syntax")
+
+
+@pytest.mark.parametrize("package", _pkg(*SUBPACKAGES))
+def test_each_package_says_what_it_may_not_import(package: str) -> None:
+    doc = ast.get_docstring(ast.parse(modules()[package].read_text(encoding="utf-8"))) or ""
+    said = doc.replace("\n", " ")
+    missing = [f for f in RULES[package] if f != "seecer.cli_args" and f"`{f}`" not in said]
+    assert "tests/test_layers.py" in said and missing == []
 
 
 # ---------------------------------------------------------------- cycles

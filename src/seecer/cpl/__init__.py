@@ -5,7 +5,13 @@ language, and a concrete interpreter of that core (a test oracle).
     program = expand_program(forms)       # expand.py: core.Program, located CplErrors
     trace = run(program, "entry", [], world)  # interp.py: performs, prints, result
 
-Nothing here knows about solvers.
+Nothing here knows about solvers. The special forms see the expander through the
+`context.ExpansionContext` protocol; the forms allowed only at top level are listed
+once, in `toplevel`.
+
+May import: `seecer.errors`, `seecer.source`, `seecer.stopping` and itself. Nothing
+from `seecer.dec`, `seecer.symex`, `seecer.verify`, `seecer.report`, `seecer.api` or
+`seecer.cli` (tests/test_layers.py checks it).
 """
 
 from seecer.cpl.errors import CplError, StepLimit
