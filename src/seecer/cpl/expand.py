@@ -37,7 +37,10 @@ def expand_expr(form: Form, variables: Sequence[str] = ()) -> c.Expr:
 
 
 class Expander:
-    """Expands the forms of one program; holds the names defined at top level."""
+    """Expands the forms of one program; holds the names defined at top level.
+
+    The special forms see it as a `context.ExpansionContext` (they do not import this
+    module); tests/test_cpl_context.py checks that it implements that protocol."""
 
     def __init__(self, forms: Sequence[Form]) -> None:
         self.forms = list(forms)
