@@ -60,7 +60,9 @@ def solver_family(name: str) -> str | None:
 
 def check_solver(name: str, needs: SolverNeeds, command: str) -> None:
     """Refuse a solver PySAT does not know, cannot build here, or that lacks a need."""
-    from pysat.solvers import Solver, SolverNames
+    from pysat.solvers import SolverNames
+
+    from seecer.dec.backends import check_solver as build_solver
 
     family = solver_family(name)
     if family is None:
@@ -80,7 +82,7 @@ def check_solver(name: str, needs: SolverNeeds, command: str) -> None:
     if why:
         raise SeecerError(f"--solver {name}: `seecer {command}` cannot use it: {why}")
     try:
-        Solver(name=name).delete()
+        build_solver(name)
     except Exception as exc:  # noqa: BLE001 - any failure means "not usable here"
         raise SeecerError(f"--solver {name}: not available in this installation ({exc})") from None
 

@@ -1,11 +1,18 @@
-"""Incremental SAT back ends behind one small interface.
+"""Incremental SAT back ends behind one small interface (`Backend`).
+
+Every SAT call of seecer goes through a back end made by `make_backend`, which
+looks the kind up in a registry ("pysat", "z3"; `register_backend` adds one).
 
 `PySatBackend` drives a PySAT solver (CaDiCaL by default): pure Boolean, the
 fastest. `Z3Backend` drives a z3 Solver over the same clauses, so the plan
 verifier can conjoin constraints over integers and reals with the environment
-(`z3_bool` gives the z3 variable of a DIMACS variable). Both answer
-`solve(assumptions)` with True, False or None (unknown: budget or interrupt),
-keep learned clauses between calls, and report a core over the assumptions.
+(`z3_bool` gives the z3 variable of a DIMACS variable); z3 is an optional extra
+(`pip install 'seecer[z3]'`). Both answer `solve(assumptions)` with True, False
+or None (unknown: budget or interrupt), keep learned clauses between calls, and
+report a core over the assumptions. The run's limits are the `budget` attribute
+(`seecer.stopping.Budget`, set by the caller): checked before every call, and a
+solver that can be interrupted is stopped in flight by its deadline or by a
+requested stop (Ctrl-C).
 """
 
 from __future__ import annotations
@@ -13,12 +20,15 @@ from __future__ import annotations
 import atexit
 import threading
 import weakref
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Collection, Iterable, Sequence
 from typing import Protocol
 
 from pysat.solvers import Solver
 
 from seecer import stopping
+from seecer.errors import SeecerError
+
+Z3_MISSING = "--backend z3 needs the z3 solver, which is not installed: pip install 'seecer[z3]'"
 
 _LIVE: weakref.WeakSet = weakref.WeakSet()
 
@@ -31,13 +41,36 @@ def _close_all() -> None:
 
 
 class Backend(Protocol):
+    """What seecer asks of an incremental SAT solver over DIMACS literals."""
+
+    name: str
+    calls: int  # solve calls so far
+    budget: stopping.Budget | None  # the run's limits, set by the caller
+
     def add_clause(self, clause: Sequence[int]) -> None: ...
 
-    def solve(self, assumptions: Sequence[int] = ()) -> bool | None: ...
+    def add_clauses(self, clauses: Iterable[Sequence[int]]) -> None: ...
 
-    def true_vars(self) -> set[int]: ...
+    def solve(self, assumptions: Sequence[int] = ()) -> bool | None:
+        """True, False or None (not decided); raises `stopping.Interrupted` when
+        the budget is spent before or during the call."""
+        ...
 
-    def core(self) -> list[int]: ...
+    def true_vars(self) -> set[int]:
+        """The variables true in the last model (a copy)."""
+        ...
+
+    def model_view(self) -> Collection[int]:
+        """The last model's true variables for `v in view` tests (may not copy)."""
+        ...
+
+    def core(self) -> list[int]:
+        """The assumptions of the last unsatisfiable call that its refutation used."""
+        ...
+
+    def interrupt(self) -> None:
+        """Make a running call return soon (from another thread); may be a no-op."""
+        ...
 
     def close(self) -> None: ...
 
@@ -50,8 +83,14 @@ class ModelView:
     def __init__(self, model: list[int]) -> None:
         self.model = model
 
-    def __contains__(self, v: int) -> bool:
-        return 0 < v <= len(self.model) and self.model[v - 1] > 0
+    def __contains__(self, v: object) -> bool:
+        return isinstance(v, int) and 0 < v <= len(self.model) and self.model[v - 1] > 0
+
+    def __iter__(self):
+        return (lit for lit in self.model if lit > 0)
+
+    def __len__(self) -> int:
+        return sum(1 for lit in self.model if lit > 0)
 
 
 class PySatBackend:
@@ -65,11 +104,11 @@ class PySatBackend:
         self.calls = 0
         # The limits of the run (`seecer.stopping`): checked around every call; a
         # solver that can be interrupted is stopped in flight by the deadline or
-        # a requested stop (PySAT's CaDiCaL cannot: its calls run to the end).
+        # a requested stop (PySAT's CaDiCaL cannot, in any version of python-sat
+        # 1.9: its calls run to the end; `interruptible` asks the solver).
         self.budget: stopping.Budget | None = None
         self.interruptible = interruptible(self._s)
         _LIVE.add(self)
-        stopping.watch(self)
 
     def add_clause(self, clause: Sequence[int]) -> None:
         self._s.add_clause(list(clause))
@@ -143,7 +182,10 @@ class Z3Backend:
     name = "z3"
 
     def __init__(self, clauses: Iterable[Sequence[int]] = ()) -> None:
-        import z3
+        try:
+            import z3
+        except ImportError:
+            raise SeecerError(Z3_MISSING) from None
 
         self._z3 = z3
         self._s = z3.Solver()
@@ -153,7 +195,6 @@ class Z3Backend:
         self.budget: stopping.Budget | None = None
         for c in clauses:
             self.add_clause(c)
-        stopping.watch(self)
 
     def z3_bool(self, var: int):
         """The z3 Bool standing for DIMACS variable `var`."""
@@ -239,9 +280,41 @@ class Z3Backend:
         self._s = None  # type: ignore[assignment]
 
 
-def make_backend(kind: str = "pysat", solver: str = "cadical153") -> PySatBackend | Z3Backend:
-    if kind == "pysat":
-        return PySatBackend(solver)
-    if kind == "z3":
-        return Z3Backend()
-    raise ValueError(f"unknown back end '{kind}' (pysat or z3)")
+BackendFactory = Callable[[str], Backend]
+"""Makes a back end from a PySAT solver name (a back end may ignore it)."""
+
+_REGISTRY: dict[str, BackendFactory] = {
+    "pysat": lambda solver: PySatBackend(solver),
+    "z3": lambda _solver: Z3Backend(),
+}
+
+
+def register_backend(kind: str, factory: BackendFactory) -> None:
+    """Make `make_backend(kind, solver)` call `factory(solver)`."""
+    _REGISTRY[kind] = factory
+
+
+def backend_kinds() -> list[str]:
+    """The registered back-end names, sorted."""
+    return sorted(_REGISTRY)
+
+
+def make_backend(kind: str = "pysat", solver: str = "cadical153", watch: bool = True) -> Backend:
+    """A new back end of a registered kind ("pysat": PySAT's `solver`; "z3").
+
+    A watched back end is interrupted by a stop requested from outside (Ctrl-C,
+    `stopping.request`); `watch=False` is for short one-shot calls that are left
+    to finish (a core, the one-shot `dec` reasoner)."""
+    factory = _REGISTRY.get(kind)
+    if factory is None:
+        raise SeecerError(f"unknown back end '{kind}' ({' or '.join(backend_kinds())})")
+    backend = factory(solver)
+    if watch:
+        stopping.watch(backend)
+    return backend
+
+
+def check_solver(name: str, kind: str = "pysat") -> None:
+    """Raise what building this solver raises here (an unknown name, a solver not
+    built into this installation, z3 missing)."""
+    make_backend(kind, name, watch=False).close()

@@ -25,8 +25,8 @@ import time as _time
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
-from seecer.dec import ir
-from seecer.dec.backends import PySatBackend, Z3Backend, make_backend
+from seecer.dec import ir, sat
+from seecer.dec.backends import Backend, make_backend
 from seecer.dec.cnf import GF, mk_or, neg
 from seecer.dec.domain import Domain, Sentence
 from seecer.dec.encode import BUILTIN_ORIGIN, Encoder, Encoding, state_keys
@@ -166,7 +166,7 @@ class Session:
         self.g = self.enc.g
         self.pool = self.enc.pool
         self.cnf = self.enc.cnf
-        self.backend: PySatBackend | Z3Backend = make_backend(backend, solver)
+        self.backend: Backend = make_backend(backend, solver)
         self.stats = SessionStats()
         self.tmin = tmin
         self.horizon = tmin
@@ -618,22 +618,17 @@ class Session:
         out: list[DecModel] = []
         self.push()
         try:
-            while True:
-                if limit and len(out) >= limit:
-                    return out, False
-                result = self.solve()
-                if result is None:
-                    return out, False
-                if not result:
-                    return out, True
-                true = self.backend.true_vars()
-                out.append(self.model(shown))
-                block = [-v if v in true else v for v in shown]
-                if not block:
-                    return out, True
-                self.add_clause(block)
+            # blocking clauses go into the scope, which the pop below disables
+            exhausted = sat.enumerate_models(
+                self, shown, limit, lambda _: out.append(self.model(shown))
+            )
         finally:
             self.pop()
+        return out, exhausted
+
+    def true_vars(self) -> set[int]:
+        """The variables true in the last model."""
+        return self.backend.true_vars()
 
     def close(self) -> None:
         self.backend.close()

@@ -5,8 +5,8 @@ from __future__ import annotations
 import time as _time
 from dataclasses import dataclass, field
 
-from pysat.solvers import Solver
-
+from seecer.dec import sat
+from seecer.dec.backends import make_backend
 from seecer.dec.encode import Encoding
 from seecer.dec.model import DecModel
 
@@ -36,37 +36,23 @@ def enumerate_models(enc: Encoding, limit: int = 10, solver: str = DEFAULT_SOLVE
     start = _time.perf_counter()
     shown = enc.shown_vars()
     result = SolveResult()
-    with Solver(name=solver, bootstrap_with=enc.clauses) as s:
-        while True:
-            if limit and len(result.models) >= limit:
-                result.exhausted = False
-                break
-            if not s.solve():
-                result.exhausted = True
-                break
-            model = s.get_model()
-            true = {lit for lit in model if lit > 0}
-            result.models.append(decode(enc, true, shown))
-            block = [-v if v in true else v for v in shown]
-            if not block:
-                result.exhausted = True
-                break
-            s.add_clause(block)
+    backend = make_backend("pysat", solver, watch=False)
+    try:
+        backend.add_clauses(enc.clauses)
+        result.exhausted = sat.enumerate_models(
+            backend, shown, limit, lambda true: result.models.append(decode(enc, true, shown))
+        )
+    finally:
+        backend.close()
     result.seconds = _time.perf_counter() - start
     return result
 
 
 def unsat_core(enc: Encoding, solver: str = DEFAULT_SOLVER) -> list[int]:
     """Indices of source sentences in an unsatisfiable core (-2 stands for the DEC axioms)."""
-    origins = enc.cnf.origins
-    groups = sorted(set(origins))
-    top = enc.num_vars
-    selector = {o: top + 1 + i for i, o in enumerate(groups)}
-    with Solver(name=solver) as s:
-        for clause, o in zip(enc.clauses, origins, strict=True):
-            s.add_clause(clause + [-selector[o]])
-        if s.solve(assumptions=list(selector.values())):
-            return []
-        core = set(s.get_core() or [])
-    back = {v: o for o, v in selector.items()}
-    return sorted(back[v] for v in core if v in back)
+    backend = make_backend("pysat", solver, watch=False)
+    try:
+        tagged = zip(enc.clauses, enc.cnf.origins, strict=True)
+        return sat.unsat_core(backend, tagged, enc.num_vars)
+    finally:
+        backend.close()

@@ -27,19 +27,16 @@ Choices:
 from __future__ import annotations
 
 import copy
-import enum
-import threading
 import time as _time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from types import SimpleNamespace
 
-from pysat.solvers import Solver
-
 from seecer import stopping
 from seecer.dec import ir
+from seecer.dec import sat as satlib
 from seecer.dec import syntax as st
-from seecer.dec.backends import interruptible
+from seecer.dec.backends import Backend, make_backend
 from seecer.dec.cnf import GF
 from seecer.dec.domain import Domain, Sentence
 from seecer.dec.encode import Encoder, Encoding
@@ -49,38 +46,11 @@ from seecer.dec.solve import decode
 from seecer.errors import SeecerError
 from seecer.verify.counterexample import Counterexample, Violation, evaluate, find_instance
 from seecer.verify.properties import select_properties, violation
+from seecer.verify.verdict import Verdict
 
 DEFAULT_SOLVER = "glucose4"
 # PySAT's CaDiCaL bindings cannot be interrupted, so a timeout needs another solver.
 _NO_INTERRUPT = ("cadical",)
-
-
-class Verdict(enum.IntEnum):
-    """Ordered as in CrossHair: the worst news first (Unsafe < Unknown < Safe)."""
-
-    UNSAFE = 0
-    UNKNOWN = 1
-    SAFE = 2
-
-    def __str__(self) -> str:
-        """`safe`, `unsafe` or `unknown` (an IntEnum would print its number, and
-        `print(verdict)` showing 0 for Unsafe reads like exit code 0, Safe)."""
-        return self.label
-
-    def __format__(self, spec: str) -> str:
-        return format(self.label, spec)
-
-    @property
-    def label(self) -> str:
-        return self.name.lower()
-
-    @property
-    def title(self) -> str:
-        return self.name.capitalize()
-
-    @property
-    def exit_code(self) -> int:
-        return {Verdict.SAFE: 0, Verdict.UNSAFE: 1, Verdict.UNKNOWN: 3}[self]
 
 
 @dataclass(frozen=True)
@@ -337,62 +307,24 @@ class _Limit(Exception):
     """The solver was interrupted (timeout)."""
 
 
-class _Sat:
-    """One incremental solver with an optional overall deadline."""
+def _solver(name: str, clauses: list[list[int]], budget: stopping.Budget | None) -> Backend:
+    """One incremental PySAT back end over these clauses, under the run's budget
+    (its deadline interrupts a running call; Ctrl-C too: it is watched)."""
+    backend = make_backend("pysat", name)
+    backend.add_clauses(clauses)
+    backend.budget = budget
+    return backend
 
-    def __init__(self, name: str, clauses: list[list[int]], deadline: float | None) -> None:
-        self.solver = Solver(name=name, bootstrap_with=clauses)
-        self.deadline = deadline
-        self.calls = 0
-        self.seen = len(clauses)
-        self.interruptible = interruptible(self.solver)
-        stopping.watch(self)  # Ctrl-C interrupts a running call
 
-    def sync(self, enc: Encoding) -> None:
-        """Add the clauses appended to the encoding since the solver last saw it."""
-        for c in enc.clauses[self.seen :]:
-            self.solver.add_clause(c)
-        self.seen = len(enc.clauses)
-
-    def solve(self, assumptions: list[int] = ()) -> bool:  # type: ignore[assignment]
-        """True (a model) or False (none); raises _Limit when the deadline is hit."""
-        self.calls += 1
-        if stopping.requested():
-            raise _Limit
-        if self.deadline is None:
-            if not self.interruptible:
-                return bool(self.solver.solve(assumptions=list(assumptions)))
-            r = self.solver.solve_limited(assumptions=list(assumptions), expect_interrupt=True)
-            self.solver.clear_interrupt()
-            if r is None:
-                raise _Limit
-            return bool(r)
-        remaining = self.deadline - _time.monotonic()
-        if remaining <= 0:
-            raise _Limit
-        timer = threading.Timer(remaining, self.solver.interrupt)
-        timer.start()
-        try:
-            r = self.solver.solve_limited(assumptions=list(assumptions), expect_interrupt=True)
-        finally:
-            timer.cancel()
-        self.solver.clear_interrupt()
-        if r is None:
-            raise _Limit
-        return bool(r)
-
-    def interrupt(self) -> None:
-        """Make a running call return soon (Ctrl-C); a no-op for CaDiCaL."""
-        solver = self.solver
-        if self.interruptible and solver is not None:
-            solver.interrupt()
-
-    def model(self) -> set[int]:
-        return {lit for lit in (self.solver.get_model() or []) if lit > 0}
-
-    def close(self) -> None:
-        solver, self.solver = self.solver, None  # type: ignore[assignment]
-        solver.delete()  # no longer reachable from interrupt()
+def _solve(backend: Backend, assumptions: Sequence[int] = ()) -> bool:
+    """True (a model) or False (none); raises _Limit when the budget stops the call."""
+    try:
+        result = backend.solve(assumptions)
+    except stopping.Interrupted:
+        raise _Limit from None
+    if result is None:
+        raise _Limit
+    return result
 
 
 @dataclass
@@ -451,17 +383,11 @@ def _core(problem: _Problem, solver: str, upto: int) -> list[int]:
         for c, o in zip(clauses, origins, strict=True)
         if o not in problem.action_origin or problem.action_origin[o].index <= upto
     ]
-    groups = sorted({o for _, o in keep})
-    top = enc.num_vars
-    selector = {o: top + 1 + i for i, o in enumerate(groups)}
-    with Solver(name=solver) as s:
-        for c, o in keep:
-            s.add_clause(c + [-selector[o]])
-        if s.solve(assumptions=list(selector.values())):  # pragma: no cover - checked before
-            return []
-        core = set(s.get_core() or [])
-    back = {v: o for o, v in selector.items()}
-    return sorted(back[v] for v in core if v in back)
+    backend = make_backend("pysat", solver, watch=False)
+    try:
+        return satlib.unsat_core(backend, keep, enc.num_vars)
+    finally:
+        backend.close()
 
 
 def _inconsistency(problem: _Problem, solver: str) -> InconsistentSequence:
@@ -473,14 +399,17 @@ def _inconsistency(problem: _Problem, solver: str) -> InconsistentSequence:
     n = len(problem.actions)
     sel = {a.index: top + a.index for a in problem.actions}
     prefix = n
-    with Solver(name=solver) as s:
+    backend = make_backend("pysat", solver, watch=False)
+    try:
         for c, o in zip(clauses, origins, strict=True):
             a = problem.action_origin.get(o)
-            s.add_clause(c if a is None else c + [-sel[a.index]])
+            backend.add_clause(c if a is None else c + [-sel[a.index]])
         for k in range(n + 1):
-            if not s.solve(assumptions=[sel[i] for i in range(1, k + 1)]):
+            if not backend.solve([sel[i] for i in range(1, k + 1)]):
                 prefix = k
                 break
+    finally:
+        backend.close()
     core = _core(problem, solver, prefix)
     lines = [_describe(problem, o) for o in core]
     span = None
@@ -521,6 +450,7 @@ def verify_sequence(
     environment + sequence have no model.
     """
     start = _time.monotonic()
+    budget = stopping.Budget(timeout)
     if timeout is not None:
         if timeout < 0:
             raise SeecerError("--timeout must be 0 or more seconds")
@@ -529,7 +459,6 @@ def verify_sequence(
                 f"solver '{solver}' cannot be interrupted, so --timeout needs another one "
                 "(e.g. --solver glucose4 or minisat22)"
             )
-    deadline = None if timeout is None else start + timeout
     props = select_properties(domain, only)
     n = len(actions)
     dom, notes = prepare_domain(domain, n)
@@ -544,11 +473,12 @@ def verify_sequence(
         Verdict.UNKNOWN, resolved, n, statuses, warnings=notes, files=list(dom.files)
     )
 
-    sat = _Sat(solver, enc.clauses[: problem.base], deadline)
+    sat = _solver(solver, enc.clauses[: problem.base], budget)
+    seen = problem.base  # clauses of the encoding the solver has
     try:
         consistent: bool | None
         try:
-            consistent = sat.solve()
+            consistent = _solve(sat)
         except _Limit:
             consistent = None
         if consistent is False:
@@ -569,9 +499,10 @@ def verify_sequence(
         while remaining:
             u = enc.pool.new_aux()  # U <- the violation of some remaining property
             enc.cnf.emit([-u] + [lits[i] for i in remaining])  # type: ignore[misc]
-            sat.sync(enc)
+            sat.add_clauses(enc.clauses[seen:])
+            seen = len(enc.clauses)
             try:
-                found = sat.solve([u])
+                found = _solve(sat, [u])
             except _Limit:
                 limit_hit = True
                 break
@@ -580,7 +511,7 @@ def verify_sequence(
                     statuses[i].status = "holds"
                 remaining = []
                 break
-            true = sat.model()
+            true = sat.true_vars()
             if shown is None:
                 shown = enc.shown_vars()
             failing = [i for i in remaining if evaluate(violations[i], true)]
