@@ -319,3 +319,34 @@ def test_verdict_lives_in_its_own_module() -> None:
     assert verdict.Verdict.__module__ == "seecer.verify.verdict"
     assert [str(v) for v in verdict.Verdict] == ["unsafe", "unknown", "safe"]
     assert [v.exit_code for v in verdict.Verdict] == [1, 3, 0]
+
+
+# ------------------------------------------------------------------ Session
+
+
+def test_session_makes_its_backend_through_the_registry(monkeypatch) -> None:
+    from seecer.dec.reasoner import load_domain, run
+    from seecer.dec.session import Session
+
+    with pytest.raises(SeecerError, match=r"^unknown back end 'nope' \(pysat or z3\)$"):
+        Session(load_domain(str(VAC / "vacuum.e")), backend="nope")
+    made: list[str] = []
+    monkeypatch.setitem(
+        backends._REGISTRY,
+        "spy",
+        lambda s: made.append(s) or PySatBackend(s),  # type: ignore[func-returns-value]
+    )
+    session = Session(load_domain(str(VAC / "vacuum.e")), backend="spy", solver="glucose4")
+    try:
+        assert made == ["glucose4"] and session.backend in stopping._WATCHED
+        session.set_horizon(2)
+        models, exhausted = session.models(0)
+        dom = load_domain(str(VAC / "vacuum.e"))
+        dom.set_range("time", 0, 2)
+        one_shot = run(dom, 0, explain=False)
+        assert exhausted and one_shot.exhausted
+        assert len(models) == len(one_shot.models) > 1
+        assert session.depth == 0  # the blocking clauses' scope was popped
+        assert session.solve() is True
+    finally:
+        session.close()

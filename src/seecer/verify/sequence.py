@@ -49,7 +49,8 @@ from seecer.verify.properties import select_properties, violation
 from seecer.verify.verdict import Verdict
 
 DEFAULT_SOLVER = "glucose4"
-# PySAT's CaDiCaL bindings cannot be interrupted, so a timeout needs another solver.
+# PySAT's CaDiCaL bindings (every version in python-sat 1.9, `interruptible` says) cannot be
+# interrupted, so a timeout needs another solver.
 _NO_INTERRUPT = ("cadical",)
 
 
