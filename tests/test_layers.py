@@ -30,9 +30,7 @@ SUBPACKAGES = ("dec", "cpl", "symex", "verify", "report")
 TOP = ("seecer.api", "seecer.cli", "seecer.cli_args")
 
 #: (importer, imported) edges that break a layer today, each with why it is tolerated.
-ALLOWED: dict[tuple[str, str], str] = {
-    ("seecer.symex.values", "seecer.dec.cnf"): "removed by the ConstraintStore refactor",
-}
+ALLOWED: dict[tuple[str, str], str] = {}
 
 
 def _pkg(*names: str) -> tuple[str, ...]:

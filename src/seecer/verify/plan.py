@@ -62,8 +62,8 @@ from seecer.verify.plan_result import (
     Unsupported,
 )
 from seecer.verify.plan_setup import check_entry, entry_inputs, selected_properties
-from seecer.verify.sequence import Verdict
 from seecer.verify.store import SessionStore
+from seecer.verify.verdict import Verdict
 from seecer.verify.world import PlanWorld
 
 __all__ = [

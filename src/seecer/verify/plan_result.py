@@ -10,7 +10,7 @@ from seecer.cpl.errors import CplError
 from seecer.dec.domain import Sentence
 from seecer.symex.search import Exploration
 from seecer.verify.counterexample import Counterexample
-from seecer.verify.sequence import Verdict
+from seecer.verify.verdict import Verdict
 
 
 @dataclass
