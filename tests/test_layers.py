@@ -291,12 +291,11 @@ def test_no_import_cycles_between_modules() -> None:
 
 
 #: Circles closed only by an import inside a function (a lazy import), known today.
-#: `dec.check` <-> `dec.domain` was one (the domain builder now lives in check.py).
+#: `dec.check` <-> `dec.domain` was one (the domain builder now lives in check.py), and
+#: `dec.budget` <-> `dec.ground` (quantifier shapes now live in dec/shapes.py).
 LAZY_CYCLES = [
     # interp runs the natives and multiple values; they call back into interp
     ["seecer.cpl.interp", "seecer.cpl.lispnatives", "seecer.cpl.mvalues"],
-    # budget.py estimates a sentence's instances with ground.quant_pieces
-    ["seecer.dec.budget", "seecer.dec.ground"],
 ]
 
 

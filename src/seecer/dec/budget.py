@@ -198,7 +198,7 @@ class GroundingBudget:
         whose variable-free parts include `v = t` for an outer `v` is reached for one
         value of v only (the grounder evaluates such parts first and stops).
         """
-        from seecer.dec.ground import quant_pieces
+        from seecer.dec.shapes import quant_pieces
 
         universal, variables, pieces = quant_pieces(f, pol)
         names = {name for name, _ in variables}

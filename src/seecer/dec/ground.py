@@ -20,28 +20,24 @@ from dataclasses import dataclass
 
 from seecer.dec import ir
 from seecer.dec.budget import GroundingBudget, current_limit
-from seecer.dec.cnf import GF, mk_and, mk_or, neg
+from seecer.dec.closures import (
+    COMPARE,
+    Env,
+    FormFn,
+    TermFn,
+    checked,
+    compile_arith,
+    compile_junction,
+    out,
+)
+from seecer.dec.cnf import GF, mk_or, neg
 from seecer.dec.domain import Domain
 from seecer.dec.errors import DecSemanticError
 from seecer.dec.instantiate import Out, Part, Planner, QuantLoop
-
-Env = dict[str, ir.Value]
-TermFn = Callable[[Env], ir.Value]
-FormFn = Callable[[Env], GF]
+from seecer.dec.shapes import conjuncts, disjuncts, quant_pieces
 
 EFFECT_PREDICATES = ("Initiates", "Terminates", "Releases", "Trajectory", "AntiTrajectory")
 CLIP_PREDICATES = ("Clipped", "Declipped")
-
-
-OUT = Out()
-
-
-def _out() -> Out:
-    """The shared `Out`, cleared: raised again and again, it would otherwise keep
-    every traceback it was raised with (and their frames) alive."""
-    OUT.__traceback__ = None
-    OUT.__context__ = None
-    return OUT
 
 
 class AtomPool:
@@ -344,7 +340,7 @@ class Grounder:
         if isinstance(t, ir.TFunc):
             return self._compile_func(t)
         if isinstance(t, ir.TArith):
-            return _compile_arith(t.op, self.compile_term(t.left), self.compile_term(t.right))
+            return compile_arith(t.op, self.compile_term(t.left), self.compile_term(t.right))
         if isinstance(t, ir.TEnd):
             return lambda env: self.tmax
         inner = self.compile_term(t.operand)
@@ -359,7 +355,7 @@ class Grounder:
             if sort == "time" and not isinstance(a, ir.TVar):
                 fns.append(self._checked_time(fn))
             elif self._needs_check(a, sort):
-                fns.append(_checked(fn, sort, dom))
+                fns.append(checked(fn, sort, dom))
             else:
                 fns.append(fn)
         return fns
@@ -371,9 +367,9 @@ class Grounder:
             v = fn(env)
             if v > self.tmax:
                 self.truncated = True
-                raise _out()
+                raise out()
             if v < self.tmin:
-                raise _out()
+                raise out()
             return v
 
         return check
@@ -441,14 +437,14 @@ class Grounder:
             return lambda env: value
         if isinstance(f, ir.FQuant):
             return self._compile_quant(f, pol)
-        conj = _conjuncts(f, pol)
+        conj = conjuncts(f, pol)
         if len(conj) > 1:
-            return _compile_junction(
+            return compile_junction(
                 [self.compile(g, p) for g, p in _cheap_first(conj, self)], conjunctive=True
             )
-        disj = _disjuncts(f, pol)
+        disj = disjuncts(f, pol)
         if len(disj) > 1:
-            return _compile_junction(
+            return compile_junction(
                 [self.compile(g, p) for g, p in _cheap_first(disj, self)], conjunctive=False
             )
         g, p = (conj or disj)[0]
@@ -458,7 +454,7 @@ class Grounder:
         left = self.compile_term(f.left)
         right = self.compile_term(f.right)
         op = f.op
-        test = _COMPARE[op]
+        test = COMPARE[op]
         if pol:
             return lambda env: test(left(env), right(env))
         return lambda env: not test(left(env), right(env))
@@ -489,7 +485,7 @@ class Grounder:
                 t = args[1] + 1
                 if t > self.tmax:
                     self.truncated = True
-                    raise _out()
+                    raise out()
                 if t > self.max_time:
                     self.max_time = t
             elif tpos0 is not None:
@@ -599,117 +595,6 @@ class Grounder:
 _UNBOUND = object()
 
 
-def _checked(fn: TermFn, sort: str, dom: Domain) -> TermFn:
-    members = dom.domain_set(sort) if not dom.is_integer_sort(sort) else None
-    if members is None:
-        rng = dom.ranges.get(sort)
-        if rng is None:
-            return fn
-        lo, hi = rng
-
-        def check_int(env: Env) -> ir.Value:
-            v = fn(env)
-            if not (isinstance(v, int) and lo <= v <= hi):
-                raise _out()
-            return v
-
-        return check_int
-
-    def check(env: Env) -> ir.Value:
-        v = fn(env)
-        if v not in members:
-            raise _out()
-        return v
-
-    return check
-
-
-def _compile_arith(op: str, left: TermFn, right: TermFn) -> TermFn:
-    if op == "+":
-        return lambda env: left(env) + right(env)
-    if op == "-":
-        return lambda env: left(env) - right(env)
-    if op == "*":
-        return lambda env: left(env) * right(env)
-    if op == "/":
-        return lambda env: _div(left(env), right(env))
-    return lambda env: _mod(left(env), right(env))
-
-
-def _div(a: int, b: int) -> int:
-    if b == 0:
-        raise _out()
-    q = abs(a) // abs(b)
-    return q if (a >= 0) == (b >= 0) else -q
-
-
-def _mod(a: int, b: int) -> int:
-    if b == 0:
-        raise _out()
-    return a - b * _div(a, b)
-
-
-_COMPARE = {
-    "=": lambda a, b: a == b,
-    "!=": lambda a, b: a != b,
-    "<": lambda a, b: a < b,
-    "<=": lambda a, b: a <= b,
-    ">": lambda a, b: a > b,
-    ">=": lambda a, b: a >= b,
-}
-
-
-def quant_pieces(
-    f: ir.FQuant, pol: bool
-) -> tuple[bool, list[tuple[str, str]], list[tuple[ir.Formula, bool]]]:
-    """A quantifier as one loop: whether it enumerates universally (at polarity
-    `pol`), its variables (directly nested quantifiers of the same mode merged in),
-    and the pieces of its body (disjuncts of a universal loop, conjuncts of an
-    existential one) with their polarities. The grounder and the grounding budget
-    both plan loops from this."""
-    universal = (f.kind == "forall") == pol
-    variables = list(f.variables)
-    body = f.body
-    while isinstance(body, ir.FQuant) and ((body.kind == "forall") == pol) == universal:
-        variables.extend(body.variables)
-        body = body.body
-    pieces = _disjuncts(body, pol) if universal else _conjuncts(body, pol)
-    return universal, variables, pieces
-
-
-def _conjuncts(f: ir.Formula, pol: bool) -> list[tuple[ir.Formula, bool]]:
-    """Parts whose conjunction is f (at polarity pol)."""
-    if isinstance(f, ir.FNot):
-        return _conjuncts(f.operand, not pol)
-    if isinstance(f, ir.FAnd) and pol:
-        return [c for p in f.parts for c in _conjuncts(p, True)]
-    if isinstance(f, ir.FOr) and not pol:
-        return [c for p in f.parts for c in _conjuncts(p, False)]
-    if isinstance(f, ir.FImp) and not pol:
-        return _conjuncts(f.left, True) + _conjuncts(f.right, False)
-    if isinstance(f, ir.FIff) and pol:
-        return [(ir.FImp(f.left, f.right), True), (ir.FImp(f.right, f.left), True)]
-    return [(f, pol)]
-
-
-def _disjuncts(f: ir.Formula, pol: bool) -> list[tuple[ir.Formula, bool]]:
-    """Parts whose disjunction is f (at polarity pol)."""
-    if isinstance(f, ir.FNot):
-        return _disjuncts(f.operand, not pol)
-    if isinstance(f, ir.FOr) and pol:
-        return [c for p in f.parts for c in _disjuncts(p, True)]
-    if isinstance(f, ir.FAnd) and not pol:
-        return [c for p in f.parts for c in _disjuncts(p, False)]
-    if isinstance(f, ir.FImp) and pol:
-        return _disjuncts(f.left, False) + _disjuncts(f.right, True)
-    if isinstance(f, ir.FIff) and not pol:
-        return [
-            (ir.FAnd((f.left, ir.FNot(f.right))), True),
-            (ir.FAnd((ir.FNot(f.left), f.right)), True),
-        ]
-    return [(f, pol)]
-
-
 def _cost_class(f: ir.Formula, g: Grounder) -> int:
     """0: decided while grounding (comparisons, computed atoms); 1: SAT atoms; 2: compound."""
     if isinstance(f, ir.FCmp):
@@ -725,31 +610,3 @@ def _cost_class(f: ir.Formula, g: Grounder) -> int:
 
 def _cheap_first(parts, g: Grounder):
     return sorted(parts, key=lambda gp: _cost_class(gp[0], g))
-
-
-def _compile_junction(fns: list[FormFn], conjunctive: bool) -> FormFn:
-    if conjunctive:
-
-        def conj(env: Env) -> GF:
-            out = []
-            for fn in fns:
-                v = fn(env)
-                if v is False:
-                    return False
-                if v is not True:
-                    out.append(v)
-            return mk_and(out)
-
-        return conj
-
-    def disj(env: Env) -> GF:
-        out = []
-        for fn in fns:
-            v = fn(env)
-            if v is True:
-                return True
-            if v is not False:
-                out.append(v)
-        return mk_or(out)
-
-    return disj
