@@ -1,9 +1,10 @@
-"""Depth-first exploration of a program's paths by re-execution.
+"""Exploration of a program's paths by re-execution.
 
 A path is the sequence of choices made at its decision points (a branch on a
 symbolic Boolean, the value of a symbolic choice). Each run replays a prefix of
 choices and explores beyond it, recording the options at every new decision;
-the explorer then backtracks to the deepest decision with an untried option.
+a `Strategy` (`seecer.symex.strategy`) then picks the untried prefix to run
+next: by default the deepest decision with an untried option (depth-first).
 Re-execution keeps the interpreter simple (no state copying); the solver side
 replays cheaply because its scopes are kept for the shared prefix (see
 `seecer.verify.plan`).
@@ -21,6 +22,8 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from seecer.stopping import Budget, Interrupted
+from seecer.symex.strategy import DepthFirst, StrategyLike, make
+from seecer.symex.strategy import untried as untried  # re-exported (depth-first task roots)
 
 
 class PathEnd(enum.Enum):
@@ -52,7 +55,8 @@ class Decision:
 
 @dataclass
 class Decider:
-    """Makes the choices of one run: replays `prefix`, then takes first feasible options."""
+    """Makes the choices of one run: replays `prefix`, then takes first feasible options
+    (`feasible` None: every option is; the plan verifier filters its options before)."""
 
     prefix: Sequence[int]
     taken: list[Decision] = field(default_factory=list)
@@ -63,10 +67,12 @@ class Decider:
         self,
         label: str,
         options: Sequence[Any],
-        feasible: Callable[[Any], bool | None],
+        feasible: Callable[[Any], bool | None] | None = None,
         span: Any = None,
         describe: Callable[[Any], str] = str,
     ) -> int:
+        if feasible is None:
+            feasible = _always
         k = len(self.taken)
         if not options:
             raise Infeasible()
@@ -148,25 +154,30 @@ def explore(
     split_at: int | None = None,
     again: Callable[[PathRecord], bool] = lambda r: False,
     start: Sequence[int] | None = None,
+    strategy: StrategyLike = DepthFirst,
 ) -> Exploration:
-    """Run every path depth-first; `stop_on(record)` ends the search early;
-    `on_record` is told of every finished run (for progress displays).
+    """Run every path, in the order of `strategy` (a `Strategy`, a factory of one, or
+    a `--search` value; default depth-first); `stop_on(record)` ends the search
+    early; `on_record` is told of every finished run (for progress displays).
 
     With `root`, only the paths that begin with those choices are explored (one
     task of a split search). With `split_at`, a run that would branch a
     `split_at`+1-th time is not followed: its subtree becomes a task in
-    `Exploration.tasks`, in depth-first order, for another exploration; the
-    records plus the tasks' explorations cover exactly the paths of the whole.
+    `Exploration.tasks`, positioned in the order of the search's records, for
+    another exploration; the records plus the tasks' explorations cover exactly
+    the paths of the whole (merged in depth-first order by `seecer.verify.parallel`,
+    which therefore needs the depth-first strategy).
 
     `again(record)` runs the record's path once more (its decisions as the
     prefix) instead of moving on: a path that stopped at a violation is then
     followed past it, to check the properties that are still open there. With
     `start` (a path's choices), the search begins at that path and goes on
-    depth-first through the rest of the tree (the paths after it).
+    through the rest of the tree (depth-first: the paths after it).
     """
     out = Exploration()
     floor = len(root)
-    prefix: list[int] = list(root) if start is None else list(start)
+    search = make(strategy)
+    search.begin(list(root) if start is None else list(start), floor, rest=start is not None)
     budget = limits.budget or Budget(limits.timeout, limits.cancelled)
     while True:
         if out.paths >= limits.max_paths:
@@ -176,6 +187,9 @@ def explore(
         why = budget.reason()
         if why is not None:
             return mark_interrupted(out, why, None)
+        prefix = search.next()
+        if prefix is None:  # (not reached: the search returns once nothing is pending)
+            return out
         decider = Decider(prefix, split_at=split_at)
         out.runs += 1
         try:
@@ -186,31 +200,30 @@ def explore(
             end, detail = PathEnd.INFEASIBLE, None
         except Split:
             out.tasks.append((len(out.records), [d.chosen for d in decider.taken]))
-            nxt = _backtrack(decider.taken, floor)
-            if nxt is None:
+            search.finished(decider.taken, None)
+            if not search.pending():
                 return out
-            prefix = nxt
             continue
         record = PathRecord(end, list(decider.taken), detail)
         out.records.append(record)
         if on_record is not None:
             on_record(out, record)
         if stop_on(record):
-            out.complete = _backtrack(decider.taken, floor) is None
+            search.finished(decider.taken, record)
+            out.complete = not search.pending()
             if not out.complete:
                 out.stop_reason = "stopped at the first counterexample"
             return out
         if again(record):
             record.continued = True
-            prefix = [d.chosen for d in decider.taken]
+            search.again(decider.taken, record)
             continue
-        nxt = _backtrack(decider.taken, floor)
-        if nxt is None:
+        search.finished(decider.taken, record)
+        if not search.pending():
             return out
         if limits.hand_back is not None and limits.hand_back():
-            out.tasks.extend((len(out.records), p) for p in untried(decider.taken, floor))
+            out.tasks.extend((len(out.records), p) for p in search.left())
             return out
-        prefix = nxt
 
 
 def mark_interrupted(out: Exploration, reason: str, decisions: int | None) -> Exploration:
@@ -223,23 +236,5 @@ def mark_interrupted(out: Exploration, reason: str, decisions: int | None) -> Ex
     return out
 
 
-def untried(taken: list[Decision], floor: int = 0) -> list[list[int]]:
-    """The roots of the subtrees a depth-first search has left after a run with
-    decisions `taken` (at or below `floor`), in the order it would explore them:
-    the untried options of the deepest decision first, each as a prefix."""
-    out: list[list[int]] = []
-    for k in range(len(taken) - 1, floor - 1, -1):
-        d = taken[k]
-        base = [x.chosen for x in taken[:k]]
-        out.extend(base + [i] for i in range(d.chosen + 1, d.options))
-    return out
-
-
-def _backtrack(taken: list[Decision], floor: int = 0) -> list[int] | None:
-    """The prefix of the next run: the deepest decision (at or below `floor`) with
-    an untried option, moved on to that option."""
-    for k in range(len(taken) - 1, floor - 1, -1):
-        d = taken[k]
-        if d.chosen + 1 < d.options:
-            return [x.chosen for x in taken[:k]] + [d.chosen + 1]
-    return None
+def _always(_: Any) -> bool:
+    return True
