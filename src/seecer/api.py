@@ -185,6 +185,7 @@ def verify_plan(
     jobs: int = 1,
     merge: bool = True,
     include_dirs: Sequence[PathLike] = (),
+    search: str = "dfs",
 ) -> PlanReport:
     """Verify a CPL plan (a `.lisp` path) against an environment by symbolic execution.
 
@@ -193,7 +194,9 @@ def verify_plan(
     sort, symbolic; or a constant). `binding` is a TOML binding; by default the
     `binding.toml` beside the environment file, if there is one (as the CLI does).
     Limits left at None take the CLI's defaults; a limit that cuts the search
-    gives Unknown, never Safe. `all=True` collects every counterexample."""
+    gives Unknown, never Safe. `all=True` collects every counterexample.
+    `search` is the order of the path search (`dfs`, `bfs`, `random[:SEED]`, as
+    `seecer verify --search`; depth-first only with `jobs` > 1)."""
     from seecer.report.view import from_plan
     from seecer.verify.binding import Binding
     from seecer.verify.plan import PlanOptions, PlanVerifier, load_plan
@@ -210,6 +213,7 @@ def verify_plan(
             setattr(options, name, value)
     options.timeout, options.backend, options.solver = timeout, backend, solver
     options.jobs, options.merge = jobs, merge
+    options.search = _search(search, jobs)
     if binding is None and env_path:
         beside = Path(env_path).resolve().parent / "binding.toml"
         binding = beside if beside.exists() else None
@@ -225,6 +229,19 @@ def verify_plan(
     if result.inconsistency is not None:
         raise SeecerError(plan_inconsistency_message(result.inconsistency))
     return PlanReport(from_plan(result, str(plan), env_path or None), result)
+
+
+def _search(search: str, jobs: int) -> str:
+    """A `search` value checked as `seecer verify --search` checks it (SeecerError)."""
+    from seecer.cli_args import check_search
+    from seecer.symex.strategy import parse_search
+
+    try:
+        parse_search(search)
+    except ValueError as exc:
+        raise SeecerError(str(exc)) from None
+    check_search(search, jobs, cluster=False)
+    return search
 
 
 def plan_inconsistency_message(inconsistency: dict) -> str:

@@ -20,7 +20,15 @@ import warnings
 from collections.abc import Sequence
 
 from seecer import stopping
-from seecer.cli_args import add_max_instances, grounding_limit, pipe_safe_stdout, validate
+from seecer.cli_args import (
+    SEARCH_HELP,
+    add_max_instances,
+    check_search,
+    grounding_limit,
+    pipe_safe_stdout,
+    search_type,
+    validate,
+)
 from seecer.dec.budget import limited
 from seecer.errors import SeecerError
 
@@ -168,6 +176,7 @@ def _verify(args: argparse.Namespace) -> int:
             raise SeecerError(f"--input {item!r}: write NAME=SORT or NAME=VALUE")
         inputs[name] = spec
     spec = _cluster_spec(args)
+    check_search(args.search, args.jobs, spec is not None)
     from seecer.cpl.check import load_for_verify, plan_features
 
     features = plan_features(args.feature, args.no_feature)
@@ -197,6 +206,7 @@ def _verify(args: argparse.Namespace) -> int:
         jobs=_jobs(args.jobs, args.backend),
         merge=not args.no_merge,
         allow_failure=args.allow_failure,
+        search=args.search,
     )
     binding_path = args.binding
     if binding_path is None:
@@ -482,6 +492,9 @@ def build_parser() -> argparse.ArgumentParser:
         default=10.0,
         metavar="SECONDS",
         help="how long --cluster waits for the scheduler (default: 10)",
+    )
+    ver.add_argument(
+        "--search", type=search_type, default="dfs", metavar="ORDER", help=SEARCH_HELP
     )
     ver.add_argument(
         "--no-merge",

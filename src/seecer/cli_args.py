@@ -117,6 +117,40 @@ def cap_jobs(jobs: int) -> tuple[int, str | None]:
     return jobs, None
 
 
+SEARCH_HELP = (
+    "the order paths are explored in: dfs (depth-first, the default), bfs (shortest "
+    "untried prefix first), random or random:SEED (KLEE's random path, the same order "
+    "for the same seed; random is random:0). A search that completes gives the same "
+    "verdict and path count in every order; which counterexample comes first may differ "
+    "(and so, without --all, the paths run before the search stops). --jobs N>1 and "
+    "--cluster search depth-first only: another order is refused (exit 2)"
+)
+
+
+def search_type(text: str) -> str:
+    """argparse type of `--search`: the value as given, if it names a strategy
+    (else an argparse error, exit 2, naming the accepted forms)."""
+    from seecer.symex.strategy import parse_search
+
+    try:
+        parse_search(text)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc).removeprefix("--search ")) from None
+    return text
+
+
+def check_search(search: str, jobs: int, cluster: bool) -> None:
+    """Refuse a search order a split search cannot merge (`--jobs N>1`, `--cluster`)."""
+    from seecer.symex.strategy import is_depth_first
+
+    if (jobs > 1 or cluster) and not is_depth_first(search):
+        flag = "--cluster" if cluster else f"--jobs {jobs}"
+        raise SeecerError(
+            f"--search {search}: {flag} searches depth-first only (its tasks are merged "
+            "in depth-first order); give --search dfs, or search in one process"
+        )
+
+
 def add_max_instances(parser: argparse.ArgumentParser) -> None:
     """The `--max-instances N` flag of the commands that ground (see dec/budget.py)."""
     from seecer.dec.budget import DEFAULT_MAX_INSTANCES

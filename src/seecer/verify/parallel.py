@@ -12,6 +12,8 @@ counterexample, the inconsistency, and the point where a search that stops
 early stops are those of the sequential search, so `--jobs` changes the time
 taken, never the answer. (The model shown for a counterexample comes from
 another solver's state, so it may differ where the path leaves it open.)
+The merge is depth-first, so a split search (and each of its tasks) runs with
+the depth-first strategy: `task_strategy` refuses any other `--search`.
 """
 
 from __future__ import annotations
@@ -28,7 +30,9 @@ from concurrent.futures import TimeoutError as FuturesTimeout
 from typing import Any
 
 from seecer import stopping
+from seecer.errors import SeecerError
 from seecer.symex.search import Exploration, PathRecord
+from seecer.symex.strategy import DepthFirst, StrategyFactory, is_depth_first, parse_search
 
 # What a worker process runs a task with: set in the parent just before forking.
 _TASK_RUNNER: Callable[[list[int], float | None], Any] | None = None
@@ -173,6 +177,19 @@ def _worker_init() -> None:
     a KeyboardInterrupt here would print a traceback and leave the solver mid-call."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     stopping.reset()
+
+
+def task_strategy(search: str) -> StrategyFactory:
+    """The strategy of a split search's top and tasks (`--jobs`, `--cluster`): the
+    depth-first one, the order `merge` interleaves them in. Another `--search` is
+    refused (SeecerError, exit 2) rather than merged out of order."""
+    parse_search(search)  # a bad value says so first
+    if not is_depth_first(search):
+        raise SeecerError(
+            f"--search {search}: --jobs N>1 and --cluster search depth-first only "
+            "(their tasks are merged in depth-first order); give --search dfs or --jobs 1"
+        )
+    return DepthFirst
 
 
 def depth_first_items(top: Exploration) -> list[tuple[int, int, Any]]:

@@ -260,7 +260,12 @@ class PlanVerifier:
             exploration = self._explore_split(limits, stop)
         else:
             exploration = explore(
-                self._run_path, limits, stop, self._progress_hook, again=self._again
+                self._run_path,
+                limits,
+                stop,
+                self._progress_hook,
+                again=self._again,
+                strategy=self.options.search,
             )
         return self._result(exploration, start)
 
@@ -333,6 +338,7 @@ class PlanVerifier:
             self._progress_hook,
             split_at=split_at,
             again=self._again,
+            strategy=parallel.task_strategy(self.options.search),
         )
         if not top.tasks:
             return top
@@ -349,7 +355,14 @@ class PlanVerifier:
             self.budget = Budget(left, parallel.cancelled)
             self.session.backend.budget = self.budget
             task_limits = Limits(limits.max_paths, left, parallel.cancelled, self.budget)
-            ex = explore(self._run_path, task_limits, stop, root=prefix, again=self._again)
+            ex = explore(
+                self._run_path,
+                task_limits,
+                stop,
+                root=prefix,
+                again=self._again,
+                strategy=parallel.task_strategy(self.options.search),
+            )
             for r in ex.records:
                 if r.end is PathEnd.DONE and not isinstance(r.detail, Aborted):
                     r.detail = None  # the concrete trace: not needed by the parent
@@ -397,7 +410,14 @@ class PlanVerifier:
         self.budget = Budget(limits.timeout, limits.cancelled)
         self.session.backend.budget = self.budget
         limits = replace(limits, budget=self.budget)
-        ex = explore(self._run_path, limits, self.stops, root=prefix, again=self._again)
+        ex = explore(
+            self._run_path,
+            limits,
+            self.stops,
+            root=prefix,
+            again=self._again,
+            strategy=parallel.task_strategy(self.options.search),
+        )
         for r in ex.records:
             if r.end is PathEnd.DONE and not isinstance(r.detail, Aborted):
                 r.detail = None  # the concrete trace (a built-in's abort is kept)
@@ -493,6 +513,7 @@ class PlanVerifier:
             self._stop,
             start=[d.chosen for d in record.decisions],
             again=self._again,
+            strategy=parallel.task_strategy(self.options.search),
         )
         out.records.extend(rest.records)
         out.runs += rest.runs

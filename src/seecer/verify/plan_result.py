@@ -32,6 +32,9 @@ class PlanOptions:
     split_at: int | None = None  # branchings searched before splitting (None: by jobs)
     merge: bool = True  # merge pure branches and symbolic performs instead of splitting
     allow_failure: bool = False  # turn the built-in properties (BUILTINS) off
+    # The order paths are explored in (`seecer.symex.strategy.parse_search`): dfs, bfs,
+    # random[:SEED]; a split search (jobs > 1, a cluster) is depth-first only.
+    search: str = "dfs"
     started: float | None = None  # perf_counter() when the run began (the timeout counts from it)
 
 
