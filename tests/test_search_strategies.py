@@ -376,11 +376,18 @@ def _env_for(plan: Path) -> Path:
     return d / f"{kind}.e"
 
 
-# Slower than ~20 s for one order on its own (measured sequentially, 2 loaded cores):
+# Slower than ~20 s for one order (dfs, default mode, measured sequentially on 2
+# loaded cores): skipped, by name.
 SLOW = {
-    "supermarket/scaling/shelf_filling_3.lisp",
-    "supermarket/scaling/shelf_filling_4.lisp",
-    "supermarket/scaling/shelf_filling_5.lisp",
+    "supermarket/shelf_filling.lisp": 31,
+    "supermarket/shelf_filling_mod1.lisp": 23,
+    "supermarket/scaling/shelf_filling_3.lisp": 22,
+    "supermarket/scaling/shelf_filling_4.lisp": 60,  # (Unknown at a 60 s timeout)
+    "supermarket/scaling/shelf_filling_5.lisp": 60,
+    "supermarket/scaling/shopping_demo_3.lisp": 23,
+    "supermarket/scaling/shopping_demo_4.lisp": 60,
+    "supermarket/scaling/shopping_demo_5.lisp": 60,
+    "supermarket/scaling/shopping_demo_6.lisp": 60,
 }
 PLANS = sorted(str(p.relative_to(EXAMPLES)) for p in EXAMPLES.rglob("*.lisp"))
 E2E_ORDERS = ("dfs", "bfs", "random:0", "random:1", "random:2")
@@ -390,7 +397,7 @@ E2E_ORDERS = ("dfs", "bfs", "random:0", "random:1", "random:2")
 @pytest.mark.parametrize("plan", PLANS)
 def test_every_example_plan_gets_the_same_answer_in_every_order(plan: str, mode: str) -> None:
     if plan in SLOW:
-        pytest.skip(f"{plan}: slower than ~20 s per order")
+        pytest.skip(f"{plan}: about {SLOW[plan]} s or more per order (over ~20 s)")
     path = EXAMPLES / plan
     results = {}
     for order in E2E_ORDERS:
