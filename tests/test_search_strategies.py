@@ -245,6 +245,21 @@ def test_hand_back_leaves_what_the_strategy_has_not_run() -> None:
         assert Counter(got) == Counter(DFS_RECORDS), order
 
 
+def test_a_split_search_covers_the_tree_in_every_order() -> None:
+    """`split_at`: the records plus the tasks' explorations are the whole tree's."""
+    for order in ORDERS:
+        for split_at in (0, 1, 2):
+            runner = _Runner(TREE)  # one: the violation is reported once, in top or a task
+            top = explore(runner, Limits(), again=_again, split_at=split_at, strategy=order)
+            parts = [
+                explore(runner, Limits(), root=p, again=_again, strategy=order)
+                for _, p in top.tasks
+            ]
+            got = _records(top) + [r for part in parts for r in _records(part)]
+            assert Counter(got) == Counter(DFS_RECORDS), (order, split_at)
+            assert top.tasks or split_at == 2
+
+
 def test_dfs_hands_back_its_untried_siblings_deepest_first() -> None:
     ex = explore(_Runner(TREE), Limits(hand_back=lambda: True), strategy="dfs")
     assert ex.tasks == [(1, [0, 1]), (1, [1]), (1, [2])]
@@ -332,6 +347,10 @@ def test_cli_refuses_a_bad_search(capsys) -> None:
     assert main([*args, "--search", "bfs", "--jobs", "2"]) == 2
     err = capsys.readouterr().err
     assert "--search bfs: --jobs 2 searches depth-first only" in err
+    assert main([*args, "--search", "random:4", "--cluster", "local:1"]) == 2
+    err = capsys.readouterr().err
+    assert "--search random:4: --cluster searches depth-first only" in err
+    assert main([*args, "--search", "dfs", "--jobs", "2"]) == 0  # the default order splits
 
 
 def test_cli_help_names_the_orders(capsys) -> None:
