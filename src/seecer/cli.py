@@ -493,9 +493,7 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="SECONDS",
         help="how long --cluster waits for the scheduler (default: 10)",
     )
-    ver.add_argument(
-        "--search", type=search_type, default="dfs", metavar="ORDER", help=SEARCH_HELP
-    )
+    ver.add_argument("--search", type=search_type, default="dfs", metavar="ORDER", help=SEARCH_HELP)
     ver.add_argument(
         "--no-merge",
         action="store_true",
