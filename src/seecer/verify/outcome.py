@@ -8,7 +8,40 @@ from typing import Any
 from seecer.cpl.errors import CplError
 from seecer.symex.engine import SymbolicError
 from seecer.symex.search import Exploration, PathEnd
-from seecer.verify.plan_result import NO_RUNTIME_ERROR, Aborted
+from seecer.verify.plan_result import NO_RUNTIME_ERROR, Aborted, PlanOptions
+from seecer.verify.verdict import Verdict
+
+
+def decide_verdict(ex: Exploration, counterexamples: bool, reasons: list[str]) -> Verdict:
+    """Unsafe with a counterexample; else Unknown when anything was left unseen
+    (its reasons added to `reasons`); else Safe. Never Safe with no path."""
+    if counterexamples:
+        return Verdict.UNSAFE
+    if ex.interrupted:
+        reasons.append(f"{ex.stop_reason} ({explored(ex)})")
+    elif not ex.complete:
+        reasons.append(ex.stop_reason)
+    reasons.extend(cut_reasons(ex))
+    n = ex.count(PathEnd.UNKNOWN)
+    if n:
+        reasons.append(f"{n} solver calls without an answer")
+    if reasons:
+        return Verdict.UNKNOWN
+    if ex.paths == 0:
+        reasons.append("no feasible path")
+        return Verdict.UNKNOWN
+    return Verdict.SAFE
+
+
+def searched_everything(
+    ex: Exploration, options: PlanOptions, reasons: list[str], counterexamples: bool
+) -> bool:
+    """Was every property checked on every path until it had a counterexample?"""
+    if not ex.complete or ex.interrupted or reasons or options.first:
+        return False
+    if options.all and counterexamples:
+        return False  # each violated path stopped at its violation
+    return not cut_reasons(ex) and not ex.count(PathEnd.UNKNOWN)
 
 
 def notes(ex: Exploration, checked: list[str]) -> list[str]:

@@ -44,9 +44,7 @@ def actions_text(path: PathState, holds=None) -> dict[int, list[str]]:
     (in a model); without `holds`, every event a symbolic perform may stand for."""
     out = {}
     for t, entries in sorted(path.actions.items()):
-        out[t] = [
-            ir.format_value(e) for e, c in entries if c is TRUE or holds is None or holds(c)
-        ]
+        out[t] = [ir.format_value(e) for e, c in entries if c is TRUE or holds is None or holds(c)]
     return out
 
 

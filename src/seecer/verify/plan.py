@@ -48,7 +48,13 @@ from seecer.symex.search import (
 from seecer.verify import parallel, split
 from seecer.verify.binding import Binding, Mapper
 from seecer.verify.checks import OpenProperties, PropertyChecker
-from seecer.verify.outcome import cut_reasons, error_text, explored, failure_text, notes
+from seecer.verify.outcome import (
+    decide_verdict,
+    error_text,
+    failure_text,
+    notes,
+    searched_everything,
+)
 from seecer.verify.path_report import InconsistencyExplainer
 from seecer.verify.plan_result import (
     BUILTINS,
@@ -63,7 +69,6 @@ from seecer.verify.plan_result import (
 )
 from seecer.verify.plan_setup import check_entry, entry_inputs, selected_properties
 from seecer.verify.store import SessionStore
-from seecer.verify.verdict import Verdict
 from seecer.verify.world import PlanWorld
 
 __all__ = [
@@ -195,7 +200,12 @@ class PlanVerifier:
             exploration = split.explore_split(self, limits, self.stops)
         else:
             exploration = explore(
-                self.run_path, limits, self.stops, self.progress_hook, again=self.again
+                self.run_path,
+                limits,
+                self.stops,
+                self.progress_hook,
+                again=self.again,
+                strategy=self.options.search,
             )
         return self._result(exploration, start)
 
@@ -232,10 +242,21 @@ class PlanVerifier:
         before = (st.solver_calls, st.ground_seconds, st.solve_seconds)
         self.set_budget(Budget(limits.timeout, limits.cancelled))
         limits = replace(limits, budget=self.budget)
-        ex = explore(self.run_path, limits, self.stops, root=prefix, again=self.again)
+        ex = explore(
+            self.run_path,
+            limits,
+            self.stops,
+            root=prefix,
+            again=self.again,
+            strategy=self.task_strategy(),
+        )
         split.drop_traces(ex)
         after = (st.solver_calls, st.ground_seconds, st.solve_seconds)
         return ex, self.reasons, tuple(a - b for a, b in zip(after, before, strict=True))
+
+    def task_strategy(self):
+        """The search order inside a split search: depth-first (its merge needs it)."""
+        return parallel.task_strategy(self.options.search)
 
     def merge_open(self, top, parts, everything, limits, used) -> Exploration:
         """The sequential search's exploration from a split one (`split.merge_open`)."""
@@ -326,38 +347,12 @@ class PlanVerifier:
 
     # ------------------------------------------------------------ the verdict
 
-    def _searched_all(self, ex: Exploration) -> bool:
-        """Was every property checked on every path until it had a counterexample?"""
-        if not ex.complete or ex.interrupted or self.reasons or self.options.first:
-            return False
-        if self.options.all and self.counterexamples:
-            return False  # each violated path stopped at its violation
-        return not cut_reasons(ex) and not ex.count(PathEnd.UNKNOWN)
-
-    def _verdict(self, ex: Exploration) -> Verdict:
-        if self.counterexamples:
-            return Verdict.UNSAFE
-        reasons = self.reasons
-        if ex.interrupted:
-            reasons.append(f"{ex.stop_reason} ({explored(ex)})")
-        elif not ex.complete:
-            reasons.append(ex.stop_reason)
-        reasons.extend(cut_reasons(ex))
-        n = ex.count(PathEnd.UNKNOWN)
-        if n:
-            reasons.append(f"{n} solver calls without an answer")
-        if reasons:
-            return Verdict.UNKNOWN
-        if ex.paths == 0:
-            self.reasons.append("no feasible path")
-            return Verdict.UNKNOWN
-        return Verdict.SAFE
-
     def _result(self, exploration: Exploration, start: float) -> PlanResult:
         st = self.session.stats
         total = _time.perf_counter() - start
-        searched_all = self._searched_all(exploration)
-        verdict = self._verdict(exploration)
+        cxs = bool(self.counterexamples)
+        searched_all = searched_everything(exploration, self.options, self.reasons, cxs)
+        verdict = decide_verdict(exploration, cxs, self.reasons)
         calls, ground, solve = self._worker_stats
         return PlanResult(
             verdict,

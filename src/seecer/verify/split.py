@@ -33,7 +33,13 @@ def explore_split(v: PlanVerifier, limits: Limits, stop) -> Exploration:
         split_at = 4 + max(1, (jobs - 1).bit_length())
     everything = set(v.open.names)
     top = explore(
-        v.run_path, limits, stop, v.progress_hook, split_at=split_at, again=v.again
+        v.run_path,
+        limits,
+        stop,
+        v.progress_hook,
+        split_at=split_at,
+        again=v.again,
+        strategy=v.task_strategy(),
     )
     if not top.tasks:
         return top
@@ -48,7 +54,9 @@ def explore_split(v: PlanVerifier, limits: Limits, stop) -> Exploration:
         left = None if deadline is None else max(0.0, deadline - _time.perf_counter())
         v.set_budget(Budget(left, parallel.cancelled))
         task_limits = Limits(limits.max_paths, left, parallel.cancelled, v.budget)
-        ex = explore(v.run_path, task_limits, stop, root=prefix, again=v.again)
+        ex = explore(
+            v.run_path, task_limits, stop, root=prefix, again=v.again, strategy=v.task_strategy()
+        )
         drop_traces(ex)
         after = (st.solver_calls, st.ground_seconds, st.solve_seconds)
         delta = tuple(a - b for a, b in zip(after, before, strict=True))
@@ -147,6 +155,7 @@ def continue_from(
         v.stops,
         start=[d.chosen for d in record.decisions],
         again=v.again,
+        strategy=v.task_strategy(),
     )
     out.records.extend(rest.records)
     out.runs += rest.runs
