@@ -22,7 +22,7 @@ with `range time 0 H` (tested on every shipped example).
 from __future__ import annotations
 
 import time as _time
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Hashable, Iterable, Sequence
 from dataclasses import dataclass
 
 from seecer.dec import ir, sat
@@ -567,6 +567,73 @@ class Session:
 
     def core(self) -> list[int]:
         return self.backend.core()
+
+    # ------------------------------------------------------------ explaining
+
+    def describe_origin(self, origin: int) -> str:
+        """The source sentence a clause came from, located ("file:line:col: ...")."""
+        from types import SimpleNamespace
+
+        from seecer.dec.report import describe_origin
+
+        return describe_origin(SimpleNamespace(encoding=self._encoding()), origin)  # type: ignore[arg-type]
+
+    def solve_at(self, depth: int, horizon: int, assumptions: Sequence[int] = ()) -> bool | None:
+        """Is there a model of an earlier state of this session: only its first
+        `depth` scopes open, at `horizon` (<= the current one)? None also when the
+        session cannot say (it re-grounds: time as data)."""
+        if self.rebuild or horizon not in self._layer_lits:
+            return None
+        lits = [self._layer_lits[horizon], self._horizon_lit(horizon), *assumptions]
+        if depth:
+            lits.append(self._scopes[depth - 1])
+        self._flush()
+        return self.backend.solve(lits)
+
+    def unsat_core(
+        self,
+        tag: Callable[[tuple | None, int], Hashable],
+        depth: int | None = None,
+        horizon: int | None = None,
+        assumptions: Sequence[int] = (),
+    ) -> list | None:
+        """The tags of an unsatisfiable core of the clauses active with the first
+        `depth` scopes open at `horizon` (default: now), `assumptions` added as
+        facts; None if they have a model. Each active clause is tagged by
+        `tag(group, origin)`: its group (("layer", L), ("horizon", h), ("scope", k)
+        for the k-th open scope, or None for clauses always active) and the
+        sentence it came from (an origin of the encoder)."""
+        depth = len(self._scopes) if depth is None else depth
+        horizon = self.horizon if horizon is None else horizon
+        scope_index = {lit: k for k, lit in enumerate(self._scopes[:depth], 1)}
+        tagged: list[tuple[list[int], Hashable]] = []
+        top = 0
+        for clause, group, origin in zip(
+            self.cnf.clauses, self.cnf.groups, self.cnf.origins, strict=True
+        ):
+            shown: tuple | None = None
+            if group is None:
+                body = clause
+            elif group[0] == "layer" and group[1] <= horizon and not self.rebuild:
+                body, shown = clause[:-1], group
+            elif group[0] == "horizon" and group[1] == horizon and not self.rebuild:
+                body, shown = clause[:-1], group
+            elif group[0] == "scope" and group[1] == 0:
+                body, shown = clause, ("scope", 0)
+            elif group[0] == "scope" and group[1] in scope_index:
+                body, shown = clause[:-1], ("scope", scope_index[group[1]])
+            else:
+                continue  # a later layer, another horizon, a closed or later scope
+            tagged.append((body, tag(shown, origin)))
+            top = max(top, max((abs(v) for v in body), default=0))
+        tagged += [([a], tag(("assumption", a), BUILTIN_ORIGIN)) for a in assumptions]
+        top = max([top, *(abs(a) for a in assumptions)])
+        backend = make_backend(self.backend_kind, self.solver_name, watch=False)
+        try:
+            core = sat.unsat_core(backend, tagged, top)
+        finally:
+            backend.close()
+        return core or None
 
     def shown_vars(self) -> list[int]:
         """Atoms of the active clauses and the state of inertial fluents up to the horizon."""

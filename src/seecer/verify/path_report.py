@@ -4,11 +4,11 @@ when the environment contradicts it, why."""
 from __future__ import annotations
 
 from seecer.dec import ir
-from seecer.errors import SeecerError
 from seecer.symex.path import PathState
 from seecer.symex.search import Decision
 from seecer.symex.values import TRUE
 from seecer.verify.plan_result import PathStep
+from seecer.verify.store import ScopeReplay, SessionStore
 
 _LINES: dict[str, list[str]] = {}
 
@@ -65,38 +65,63 @@ def source_line(span) -> str:
 
 class InconsistencyExplainer:
     """What a report says of a path the environment contradicts: the first
-    impossible timepoint, the actions, the path, and the clashing sentences."""
+    impossible timepoint, the actions, the path, and an unsatisfiable core of the
+    session's own clauses (the environment's sentences and the path's scopes that
+    cannot all hold)."""
 
-    def __init__(self, domain_path: str = "") -> None:
-        self.domain_path = domain_path
+    def __init__(self) -> None:
         self.last: dict | None = None  # the latest explanation given
 
-    def __call__(self, path: PathState, step: int) -> dict:
-        clash, first = self._clash(path)
+    def __call__(
+        self, store: SessionStore, path: PathState, step: int, assumptions: list[int]
+    ) -> dict:
+        replay = store.replay
+        replay.sync()
+        s = store.session
+        first = None  # the first scope with which the path has no model
+        for k in range(replay.pos):
+            if s.solve_at(k + 1, replay.horizons[k], assumptions) is False:
+                first = k
+                break
+        depth = replay.pos if first is None else first + 1
+        horizon = s.horizon if first is None else replay.horizons[first]
+        core = s.unsat_core(_tag, depth, horizon, assumptions) or []
+        time = step if first is None else _time_of(replay, first, step)
         self.last = {
-            "time": first if first is not None else step,
+            "time": time,
             "actions": {str(t): a for t, a in actions_text(path).items()},
             "path": [p.to_json() for p in path_steps(path.taken)],
-            "core": clash,
+            "core": _core_lines(core, s, replay),
         }
         return self.last
 
-    def _clash(self, path: PathState) -> tuple[list[str], int | None]:
-        """The clashing source sentences and the first impossible timepoint, from a
-        one-shot encoding of the path's actions (when each timepoint has one
-        unconditional event)."""
-        from seecer.dec.reasoner import load_domain
-        from seecer.verify.sequence import InconsistentSequence, verify_sequence
 
-        actions = path.actions
-        steps = [actions.get(t, []) for t in range(max(actions, default=-1) + 1)]
-        if not self.domain_path or any(len(evs) != 1 or evs[0][1] is not TRUE for evs in steps):
-            return [], None
-        texts = [ir.format_value(evs[0][0]) for evs in steps]
-        try:
-            verify_sequence(load_domain(self.domain_path), texts)
-        except InconsistentSequence as exc:
-            return list(exc.core), exc.time
-        except SeecerError:
-            return [], None
-        return [], None
+def _tag(group: tuple | None, origin: int) -> tuple[int, int]:
+    """A clause's part of a core: the open scope it belongs to (the path's
+    actions and decisions), an extra assumption, or else its source sentence."""
+    if group is not None and group[0] == "scope" and group[1]:
+        return (1, group[1])
+    if group is not None and group[0] == "assumption":
+        return (2, 0)
+    return (0, origin)
+
+
+def _core_lines(core: list[tuple[int, int]], session, replay: ScopeReplay) -> list[str]:
+    lines = []
+    for kind, n in core:
+        if kind == 0:
+            lines.append(session.describe_origin(n))
+        elif kind == 1:
+            lines.append(replay.labels[n - 1] or "a scope of the path")
+        else:
+            lines.append("the condition of the option of a symbolic perform that was lost")
+    return lines
+
+
+def _time_of(replay: ScopeReplay, k: int, default: int) -> int:
+    """The timepoint of the path's k-th scope: its own for a timepoint, else that of
+    the last timepoint before it."""
+    for key in reversed(replay.applied[: k + 1]):
+        if key and key[0] == "time":
+            return key[1]
+    return default

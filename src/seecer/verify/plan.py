@@ -100,6 +100,7 @@ class PlanVerifier:
     ) -> None:
         self.program = program
         self.dom = dom
+        self.domain_path = domain_path  # where the environment was read (for front ends)
         self.options = options
         self.mapper = Mapper(dom, binding)
         self.properties, self.builtins = selected_properties(dom, options)
@@ -111,7 +112,7 @@ class PlanVerifier:
         # make every event false, so it is set aside (as `seecer sequence` does).
         dom.completions = [c for c in dom.completions if c.pred != "Happens"]
         self.session = Session(dom, backend=options.backend, solver=options.solver)
-        self.explainer = InconsistencyExplainer(domain_path)
+        self.explainer = InconsistencyExplainer()
         self.store = SessionStore(self.session, self.explainer)
         names = {p.name or "?" for p in self.properties} | set(self.builtins)
         self.open = OpenProperties(names, shrinking=not options.all and not options.first)

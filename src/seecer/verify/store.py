@@ -27,6 +27,7 @@ class ScopeReplay:
         self.session = session
         self.applied: list[tuple] = []
         self.horizons: list[int] = []
+        self.labels: list[str] = []  # what each scope holds, for explanations
         self.pos = 0
 
     def start(self) -> None:
@@ -38,8 +39,15 @@ class ScopeReplay:
         if self.pos:
             self.applied[self.pos - 1] = ("violated", self.pos)
 
-    def op(self, key: tuple, apply: Callable[[], None], horizon_after: int | None = None) -> bool:
-        """Apply an operation in a new scope, or reuse it from the previous run (False)."""
+    def op(
+        self,
+        key: tuple,
+        apply: Callable[[], None],
+        horizon_after: int | None = None,
+        label: str = "",
+    ) -> bool:
+        """Apply an operation in a new scope, or reuse it from the previous run (False);
+        `label` says what it holds (in explanations of an inconsistency)."""
         s = self.session
         if self.pos < len(self.applied) and self.applied[self.pos] == key:
             self.pos += 1
@@ -49,6 +57,7 @@ class ScopeReplay:
         apply()
         self.applied.append(key)
         self.horizons.append(horizon_after if horizon_after is not None else self.horizon())
+        self.labels.append(label)
         self.pos += 1
         return True
 
@@ -62,6 +71,7 @@ class ScopeReplay:
             s.pop()
             self.applied.pop()
             self.horizons.pop()
+            self.labels.pop()
         if s.horizon != self.horizon():
             s.set_horizon(self.horizon())
 
@@ -92,10 +102,11 @@ def _build_new(expr: Expr, session: Session) -> GF:
 
 
 class SessionStore:
-    """`ConstraintStore` over `session`; `explain(path, step)` describes a path
-    without a model (the detail of its `PathEnd.INCONSISTENT` record)."""
+    """`ConstraintStore` over `session`; `explain(store, path, step, assumptions)`
+    describes a path without a model (the detail of its `PathEnd.INCONSISTENT`
+    record)."""
 
-    def __init__(self, session: Session, explain: Callable[[PathState, int], Any]) -> None:
+    def __init__(self, session: Session, explain: Callable[..., Any]) -> None:
         self.session = session
         self.replay = ScopeReplay(session)
         self.explain = explain
@@ -111,7 +122,9 @@ class SessionStore:
 
     def assume(self, cond: Expr) -> None:
         s = self.session
-        self.replay.op(("assume", cond), lambda: s.add(build(cond, s)))
+        taken = self.path.taken if self.path is not None else []
+        label = f"the path's decision {taken[-1].label}: {taken[-1].text}" if taken else ""
+        self.replay.op(("assume", cond), lambda: s.add(build(cond, s)), label=label)
 
     def satisfiable(self, cond: Expr) -> bool | None:
         if cond is TRUE:
@@ -164,10 +177,14 @@ class SessionStore:
         if result is False:
             self.inconsistent()
 
-    def inconsistent(self, step: int | None = None) -> None:
-        """The path has no model: it ends as an inconsistency (at `step`, by default
-        its last timepoint with actions)."""
+    def inconsistent(self, step: int | None = None, option: GF | None = None) -> None:
+        """The path has no model (with `option`, the condition of one option of a
+        symbolic perform, when given): it ends as an inconsistency at `step`, by
+        default its last timepoint with actions."""
         path = self.path
         assert path is not None
-        detail = self.explain(path, path.last_step() if step is None else step)
+        s = self.session
+        extra = [] if option is None or option is True else [s.lit(option)]
+        when = path.last_step() if step is None else step
+        detail = self.explain(self, path, when, extra)
         raise PathStop(PathEnd.INCONSISTENT, detail)

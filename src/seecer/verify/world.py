@@ -12,6 +12,7 @@ from __future__ import annotations
 from typing import Any
 
 from seecer.dec.domain import Domain, Sentence
+from seecer.dec.ir import format_value
 from seecer.errors import SeecerError
 from seecer.symex.decide import Brancher
 from seecer.symex.engine import NOT_HANDLED
@@ -175,7 +176,11 @@ class PlanWorld:
 
         for d in defined:
             path.knowledge.learn(d)
-        if not store.replay.op(("time", step, chosen, tuple(defined)), apply, step + 1):
+        shown = ", ".join(sorted(format_value(e) for e, _ in chosen))
+        which = "one of " if any(c is not TRUE for _, c in chosen) else ""
+        label = f"the plan's actions at timepoint {step}: {which}{shown} (and no other event)"
+        key = ("time", step, chosen, tuple(defined))
+        if not store.replay.op(key, apply, step + 1, label):
             path.safe_through = step + 1
             return  # checked when this prefix was first explored
         if conditional and len(entries) > 1:
@@ -201,7 +206,7 @@ class PlanWorld:
         lost = [i for i in built if i not in survivors]
         if lost:
             self._path().actions[step] = [(entries[lost[0]][0], TRUE)]
-            self.store.inconsistent(step)
+            self.store.inconsistent(step, built[lost[0]])
 
     # ------------------------------------------------------------ functions, externals
 
