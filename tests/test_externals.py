@@ -237,9 +237,7 @@ def test_an_external_as_a_designator_property_ranges_over_the_sort(tmp_path, cap
     assert (code, data["verdict"]) == (1, "unsafe")
     assert data["counterexamples"][0]["actions"] == {"0": ["GoTo(Lab)"]}
     # pinned by the binding to a safe place, it is Safe
-    code, data = verify(
-        picked, '[externals]\n"cram-tf:pick-a-place" = ":hall"\n'
-    )
+    code, data = verify(picked, '[externals]\n"cram-tf:pick-a-place" = ":hall"\n')
     assert (code, data["verdict"]) == (0, "safe")
     # the same external value twice: one choice, so going there twice is still one place
     twice = "(let ((?p (cram-tf:pick-a-place))) {} {})".format(go.format("?p"), go.format("?p"))

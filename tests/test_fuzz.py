@@ -373,6 +373,7 @@ def test_fuzzed_inputs_through_the_real_entry_point(tmp_path: Path) -> None:
 
 # ---------------------------------------------------------------- the reader's limits
 
+
 @pytest.mark.parametrize("opener", [b"(", b"(progn "])
 def test_reader_deep_nesting_is_a_located_error(tmp_path: Path, opener: bytes) -> None:
     path = write(tmp_path, "deep.lisp", b"(defun main () " + opener * 100_000 + b"1)\n")

@@ -356,4 +356,3 @@ class Domain:
 
     def option_on(self, name: str) -> bool:
         return self.options.get(name, "off").lower() in ("on", "true", "1", "yes")
-
