@@ -245,9 +245,13 @@ def test_an_external_as_a_designator_property_ranges_over_the_sort(tmp_path, cap
     assert data["verdict"] == "unsafe" and data["paths"] == 3
 
 
-def test_a_builtin_never_compares_an_external_value(tmp_path, capsys) -> None:
-    # EQ of a symbolic detection result and an external's value: never decided by identity
+def test_a_builtin_on_an_external_value_gives_another_one(tmp_path, capsys) -> None:
+    # EQ of a symbolic detection result and an external's value: never decided by
+    # identity; its result is a fresh external value, so both sides are explored
     body = "(go-left) (when (eq (exe:perform (desig:a motion (type detect))) @) (clean))"
     code, data = _symbolic(tmp_path, "eq", _plan(body, ["(btr:simulate)"]), capsys)
-    assert (code, data["verdict"]) == (3, "unknown")
-    assert any("its value is given to eq" in r for r in data["reasons"])
+    runs = _variants(tmp_path, "eq", body, ("nil", "t"))
+    assert any(r.verdict is Verdict.UNSAFE for r in runs)  # NIL: cleans a clean room
+    assert (code, data["verdict"]) == (1, "unsafe")
+    steps = [str(step) for cx in data["counterexamples"] for step in cx["path"]]
+    assert any("external btr:simulate via eq" in step for step in steps), steps

@@ -373,6 +373,10 @@ class SymbolicInterpreter(Interpreter):
             args = [self.concrete(a, span) if i in keep else a for i, a in enumerate(args)]
             return super().apply(fn, args, span)
         if isinstance(name, str) and name not in self.program.functions:
+            derived = externals.derive(name, args, self.opaque_calls + 1)
+            if derived is not None:  # a pure built-in on an external's value
+                self.opaque_calls += 1
+                return derived
             externals.check_native_args(name, args, span)
             shapes = [self._shapes.of(a) for a in args]
             symbolic = any(sym for sym, _ in shapes)

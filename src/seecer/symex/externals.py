@@ -6,9 +6,14 @@ other externals freely.  A branch on it explores both sides (the value is NIL on
 something else on the other; the same value is decided once per path).  Wherever the
 plan needs to know more (a built-in that looks at it, a perform whose designator holds
 it), the path is cut with `ExternalCut`, which the verifier reports as Unknown, naming
-the external and where its value was needed.  So a plan whose behaviour depends on an
-external is never Safe when some value of the external breaks a property: that value's
-side is explored (Unsafe), or the path is cut (Unknown).
+the external and where its value was needed.  A pure built-in that only computes a
+value (arithmetic, comparison, a predicate, a string or pose function: `DERIVED`) given
+an external's value returns a fresh external value instead (`derive`): its result may
+be anything too, so a branch on it explores both sides.  That value is assumed to be
+of the type the built-in takes: a type error on it is not a path of its own.
+So a plan whose behaviour depends on an external is never Safe when some value of the
+external breaks a property: that value's side is explored (Unsafe), or the path is cut
+(Unknown).
 """
 
 from __future__ import annotations
@@ -27,6 +32,23 @@ CONSTRUCTORS = frozenset({"LIST", "LIST*", "CONS", "IDENTITY", "VECTOR"})
 STRUCTURAL = frozenset(
     {"CAR", "CDR", "FIRST", "SECOND", "THIRD", "REST", "LAST", "NTH", "LENGTH", "REVERSE"}
     | {"APPEND", "ENDP", "NULL", "LISTP", "CONSP"}
+)
+#: Pure built-ins that compute a value and call no function given to them: on an
+#: external's value their result is a fresh external value (`derive`), as it may be
+#: anything.  (FIND, MEMBER, REMOVE, ... are not here: their :test / :key may be plan
+#: functions that perform.)
+DERIVED = frozenset(
+    {"*", "+", "-", "/", "1+", "1-", "ABS", "ACOS", "ASIN", "ATAN", "COS", "SIN", "TAN"}
+    | {"EXP", "EXPT", "LOG", "SQRT", "ISQRT", "FLOOR", "CEILING", "ROUND", "TRUNCATE"}
+    | {"MOD", "REM", "SIGNUM", "GCD", "LCM", "FLOAT", "MAX", "MIN"}
+    | {"<", "<=", "=", ">", ">=", "/="}
+    | {"ZEROP", "PLUSP", "MINUSP", "EVENP", "ODDP", "NUMBERP", "INTEGERP", "FLOATP"}
+    | {"REALP", "RATIONALP", "STRINGP", "SYMBOLP", "KEYWORDP", "ATOM", "NOT", "NULL"}
+    | {"EQ", "EQL", "EQUAL", "EQUALP", "TREE-EQUAL", "STRING=", "STRING-EQUAL"}
+    | {"STRING<", "STRING>", "STRING", "STRING-UPCASE", "STRING-DOWNCASE", "SYMBOL-NAME"}
+    | {"PRINC-TO-STRING", "PRIN1-TO-STRING", "WRITE-TO-STRING", "PARSE-INTEGER"}
+    | {"X", "Y", "Z", "W", "ORIGIN", "ORIENTATION", "TRANSLATION", "ROTATION", "FRAME-ID"}
+    | {"MAKE-3D-VECTOR", "MAKE-QUATERNION", "MAKE-POSE", "MAKE-POSE-STAMPED"}
 )
 
 
@@ -75,6 +97,18 @@ def find_opaque(value: Any, depth: int = 0) -> Opaque | None:
     elif isinstance(value, Pose):
         return find_opaque((value.origin,), depth + 1)
     return None
+
+
+def derive(name: str, args: list[Any], serial: int) -> Opaque | None:
+    """The fresh external value (numbered `serial`) a `DERIVED` built-in returns when
+    an argument holds an external's value, else None."""
+    if name not in DERIVED:
+        return None
+    found = find_opaque(tuple(args))
+    if found is None:
+        return None
+    root = found.name.split(" via ")[0]  # the external the value comes from
+    return Opaque(f"{root} via {name}", found.span, serial)
 
 
 def check_native_args(name: str, args: list[Any], span: Span | None) -> None:
