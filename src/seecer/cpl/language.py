@@ -15,7 +15,16 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from seecer.cpl import clforms, clos, designators, macros, places, prelude, roslisp  # noqa: F401
+from seecer.cpl import (  # noqa: F401
+    clforms,
+    clos,
+    crammacros,
+    designators,
+    macros,
+    places,
+    prelude,
+    roslisp,
+)
 from seecer.cpl import core as c
 from seecer.cpl.context import ExpansionContext
 from seecer.cpl.forms import Form, SList, Symbol, head_name

@@ -19,7 +19,9 @@ from seecer.cpl import core as c
 from seecer.cpl.builtins import BUILTINS
 from seecer.cpl.clos import setf_name
 from seecer.cpl.context import ExpansionContext
+from seecer.cpl.errors import StepLimit
 from seecer.cpl.forms import Form, SList, Symbol, head_name, show
+from seecer.cpl.lispnatives import register
 from seecer.cpl.lowering import error, let, nargs, seq, symbol
 from seecer.cpl.scope import Scope
 from seecer.cpl.specials import SPECIALS, special
@@ -122,7 +124,7 @@ def _list_part(ex: ExpansionContext, form: SList, head: str, scope: Scope) -> Pl
     else:
         (inner_form,) = nargs(form, 1, 1)
         index = c.Const(_NTH[head], sp) if head in _NTH else None
-    inner = place(ex, inner_form, scope)
+    inner = _enclosing(ex, inner_form, scope)
     cur = ex.fresh("LIST")
     temps = [*inner.bindings, (cur, inner.get())]
     ref = c.VarRef(cur, sp)
@@ -152,6 +154,44 @@ def _list_part(ex: ExpansionContext, form: SList, head: str, scope: Scope) -> Pl
         return c.Let(((val, value),), c.Seq((inner.set(new), vref), sp), sp)
 
     return Place(temps, lambda: get, write)
+
+
+def _enclosing(ex: ExpansionContext, form: Form, scope: Scope) -> Place:
+    """The place holding a list a part of which is set.  A list a function returns
+    (`(setf (cadr (find :arm props :key #'car)) v)`) may be shared with other data
+    (CRAM changes a designator's description so): seecer's lists are immutable, so
+    writing it cuts the path (`%SHARED-SETF`, verdict Unknown) instead of being lost."""
+    head = head_name(form)
+    known = head in ex.functions or head in BUILTINS or head in SPECIALS
+    if (
+        not isinstance(form, SList)
+        or not known
+        or head in _PLACES
+        or setf_name(head or "") in ex.functions
+    ):
+        return place(ex, form, scope)
+    sp = form.span
+    tmp = ex.fresh("SHARED")
+    ref = c.VarRef(tmp, sp)
+    return Place(
+        [(tmp, ex.expr(form, scope))],
+        lambda: ref,
+        lambda v: c.Seq((v, c.Call("%SHARED-SETF", (ref,), sp)), sp),
+    )
+
+
+#: heads `place` knows (besides variables, `(setf f)` functions and unknown functions)
+_PLACES = frozenset({"CAR", "CDR", "REST", "NTH", "GETF", "VALUE", *_NTH, *_MUTABLE})
+
+
+def _shared_setf(_: object) -> object:
+    raise StepLimit(
+        "setting a part of a list a function returned (it may be shared) is not modelled",
+        None,
+    )
+
+
+register("%SHARED-SETF", _shared_setf, 1, 1)
 
 
 @special("SETF", "SETQ", "PSETF")

@@ -101,10 +101,14 @@ def find_opaque(value: Any, depth: int = 0) -> Opaque | None:
 
 def derive(name: str, args: list[Any], serial: int) -> Opaque | None:
     """The fresh external value (numbered `serial`) a `DERIVED` built-in returns when
-    an argument holds an external's value, else None."""
-    if name not in DERIVED:
+    an argument holds an external's value (a `STRUCTURAL` one: when an argument is
+    one), else None."""
+    if name in STRUCTURAL:  # a list function on an external's value itself
+        found = next((a for a in args if isinstance(a, Opaque)), None)
+    elif name in DERIVED:
+        found = find_opaque(tuple(args))
+    else:
         return None
-    found = find_opaque(tuple(args))
     if found is None:
         return None
     root = found.name.split(" via ")[0]  # the external the value comes from
