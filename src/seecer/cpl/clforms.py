@@ -13,16 +13,19 @@ on bad arguments (`(car 5)`) stays a run-time error of the plan; no handler sees
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 from seecer.cpl import core as c
 from seecer.cpl import designators, lambdalist
 from seecer.cpl.context import ExpansionContext
+from seecer.cpl.errors import StepLimit
 from seecer.cpl.forms import Form, Keyword, SList, String, Symbol, head_name, show
 from seecer.cpl.lispnatives import register
 from seecer.cpl.lowering import datum, error, let, nargs, slist, symbol
 from seecer.cpl.natives import NativeError, truthy
 from seecer.cpl.scope import Scope
 from seecer.cpl.specials import SPECIALS, Special, special
-from seecer.cpl.values import condition_type
+from seecer.cpl.values import Fluent, FluentNet, condition_type
 
 
 def _body(ex: ExpansionContext, forms: tuple[Form, ...], scope: Scope, where: Form) -> c.Expr:
@@ -486,17 +489,6 @@ def _with_tags(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
 # ---------------------------------------------------------------- CPL fluents
 
 
-class Fluent:
-    """`cpl:make-fluent`: a mutable cell (no other thread ever changes it here)."""
-
-    def __init__(self, name: object, value: object) -> None:
-        self.name = name
-        self.value = value
-
-    def __repr__(self) -> str:
-        return f"#<FLUENT {self.name}>"
-
-
 def _make_fluent(*options: object) -> Fluent:
     opts = dict(zip(options[::2], options[1::2], strict=False))
     for key in opts:
@@ -506,6 +498,7 @@ def _make_fluent(*options: object) -> Fluent:
 
 
 def _fluent_value(x: object) -> object:
+    """`value` of a cell or a plain value (a network's is computed by the interpreter)."""
     return x.value if isinstance(x, Fluent) else x
 
 
@@ -524,35 +517,148 @@ def _wait_for(value: object, *options: object) -> object:
     return True
 
 
+def _fluent_net(fn: object, *args: object) -> FluentNet:
+    return FluentNet(fn, args)
+
+
+def _fl_apply(fn: object, *args: object) -> FluentNet:
+    if not args:
+        raise NativeError("FL-APPLY needs a list of arguments")
+    last = args[-1]
+    if last is not None and not isinstance(last, tuple):
+        raise NativeError(f"FL-APPLY: the last argument {last!r} is not a list")
+    return FluentNet(fn, (*args[:-1], *(last or ())))
+
+
+def _fl_and(*values: object) -> object:
+    return all(truthy(v) for v in values) or None
+
+
+def _fl_or(*values: object) -> object:
+    return next((v for v in values if truthy(v)), None)
+
+
+def _wait_forever(what: object) -> object:
+    raise StepLimit(f"{what} never returns: the run would wait here forever", None)
+
+
 register("MAKE-FLUENT", _make_fluent, 0, None, frozenset())
 register("VALUE", _fluent_value, 1, 1, frozenset())
 register("%SETF-VALUE", _set_fluent_value, 2, 2, frozenset({1}))
 register("WAIT-FOR", _wait_for, 1, 3)
+register("%FLUENT-NET", _fluent_net, 1, None)
+register("%FL-APPLY", _fl_apply, 1, None)
+register("%FL-AND", _fl_and, 0, None)
+register("%FL-OR", _fl_or, 0, None)
+register("%WAIT-FOREVER", _wait_forever, 1, 1)
 
 
 @special("WAIT-FOR")
 def _wait_for_form(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     """`(wait-for fluent)`: returns at once when the fluent is true; when it is false
-    nothing in a sequential run could make it true, so that is a run-time error."""
+    nothing in a sequential run could make it true, so that is a run-time error.  An
+    external's value may become true (another thread changes it): the wait ends then.
+    As a child of `pursue` it is a monitor (`c.Monitored`)."""
     args = nargs(form, 1, 3)
     sp = form.span
     value = c.Call("VALUE", (ex.expr(args[0], scope),), sp)
     return c.Call("WAIT-FOR", (value, *ex.exprs(args[1:], scope)), sp)
 
 
+#: fluent network operators -> the function of the arguments' values they apply
+_NETS = {
+    "FL-AND": "%FL-AND",
+    "FL-OR": "%FL-OR",
+    "FL-NOT": "NOT",
+    "FL<": "<",
+    "FL>": ">",
+    "FL=": "=",
+    "FL-EQ": "EQ",
+    "FL-MEMBER": "MEMBER",
+    "PULSED": "IDENTITY",
+}
+
+
+@special("FL-FUNCALL", "FL-APPLY", *_NETS)
+def _fluent_network(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
+    """`(fl-funcall fn args...)` and the `fl-...` operators: a fluent network, whose value
+    is computed each time it is read.  `pulsed` is read as its fluent's value (a pulse
+    is seen where the fluent is read as true)."""
+    name = head_name(form)
+    sp = form.span
+    if name in ("FL-FUNCALL", "FL-APPLY"):
+        args = nargs(form, 1, None)
+        native = "%FLUENT-NET" if name == "FL-FUNCALL" else "%FL-APPLY"
+        return c.Call(native, ex.exprs(args, scope), sp)
+    args = nargs(form, 1, 1 if name in ("FL-NOT", "PULSED") else None)
+    if name == "PULSED":
+        args = args[:1]
+    fn = c.FunctionRef(_NETS[name or ""], sp)
+    return c.Call("%FLUENT-NET", (fn, *ex.exprs(args, scope)), sp)
+
+
+def _monitor(ex: ExpansionContext, form: Form, scope: Scope) -> c.Monitor | None:
+    """A `whenever` / `wait-for` child of `pursue` / `par` as a monitor, else None."""
+    name = head_name(form)
+    if name == "WAIT-FOR" and isinstance(form, SList):
+        args = nargs(form, 1, 3)
+        return c.Monitor("until", ex.expr(args[0], scope), None, form.span)
+    if name == "WHENEVER" and isinstance(form, SList):
+        args = nargs(form, 1, None)
+        spec = slist(args[0], "(fluent &key wait-status)").items
+        if not spec:
+            raise error("WHENEVER needs (fluent ...)", args[0])
+        body = _body(ex, args[1:], scope.with_block(None), form)
+        return c.Monitor("whenever", ex.expr(spec[0], scope), c.Block(None, body), form.span)
+    return None
+
+
+def monitored(
+    ex: ExpansionContext, form: SList, scope: Scope, plain: Callable[[tuple[c.Expr, ...]], c.Expr]
+) -> c.Expr:
+    """`pursue` / `par` (`plain` builds it from its other children) with its `whenever`
+    and `wait-for` children as monitors of the others."""
+    children = form.items[1:]
+    kinds = {head_name(f) for f in children}
+    if "WHENEVER" not in kinds and ("WAIT-FOR" not in kinds or kinds <= {"WAIT-FOR"}):
+        return plain(ex.exprs(children, scope))  # no monitor, or nothing else to watch
+    monitors: list[c.Monitor] = []
+    others: list[c.Expr] = []
+    for child in children:
+        m = _monitor(ex, child, scope)
+        if m is not None:
+            monitors.append(m)
+        else:
+            others.append(ex.expr(child, scope))
+    sp = form.span
+    body = plain(tuple(others)) if others else c.NIL
+    if head_name(form) == "PAR" or not others:  # a whenever never ends: nor does the par
+        body = c.Seq((body, c.Call("%WAIT-FOREVER", (c.Const(head_name(form), sp),), sp)), sp)
+    return c.Monitored(tuple(monitors), body, sp)
+
+
+@special("PAR")
+def _par(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
+    return monitored(ex, form, scope, lambda kids: c.Par(kids, form.span))
+
+
+@special("PURSUE")
+def _pursue(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
+    return monitored(ex, form, scope, lambda kids: c.Pursue(kids, form.span))
+
+
+@special("WHENEVER")
+def _whenever(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
+    """`(whenever (fluent) body...)` on its own: its body may run any number of times,
+    then the run waits forever (verdict Unknown there), as no other code runs."""
+    monitor = _monitor(ex, form, scope)
+    assert monitor is not None
+    sp = form.span
+    body = c.Call("%WAIT-FOREVER", (c.Const("WHENEVER", sp),), sp)
+    return c.Monitored((monitor,), body, sp)
+
+
 @special(
-    "WHENEVER",
-    "PULSED",
-    "FL-FUNCALL",
-    "FL-APPLY",
-    "FL-AND",
-    "FL-OR",
-    "FL-NOT",
-    "FL<",
-    "FL>",
-    "FL=",
-    "FL-EQ",
-    "FL-MEMBER",
     "FL-VALUE-CHANGED",
     "WITH-TASK-SUSPENDED",
     "SUSPEND-PROTECTED",

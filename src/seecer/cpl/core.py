@@ -226,6 +226,32 @@ class Pursue:
 
 
 @dataclass(frozen=True)
+class Monitor:
+    """A `whenever` (kind "whenever": `body` runs each time the fluent is found true) or
+    a `wait-for` (kind "until": the monitored code ends when it is found true) watching
+    code that runs concurrently with it (see `Monitored`)."""
+
+    kind: str
+    fluent: Expr  # evaluated once, when the monitored code starts
+    body: Expr | None = None
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
+class Monitored:
+    """`pursue` / `par` with `whenever` or `wait-for` children, run sequentially: the
+    fluents are read (and the monitors fire) where the body starts, before each perform
+    inside it and where it ends; at each of those points a whenever's body may run any
+    number of times and a wait-for may end the body.  Between performs nothing the
+    environment sees happens, so those points give every order of the monitors'
+    effects and the body's performs."""
+
+    monitors: tuple[Monitor, ...]
+    body: Expr
+    span: Span = field(default=NO_SPAN, compare=False)
+
+
+@dataclass(frozen=True)
 class TryInOrder:
     """`cpl:try-in-order`: the value of the first child that does not fail."""
 
@@ -335,6 +361,7 @@ Expr = (
     | Par
     | SeqPlan
     | Pursue
+    | Monitored
     | TryInOrder
     | WithFailureHandling
     | Retry

@@ -19,10 +19,13 @@ from seecer.cpl.forms import Keyword, Symbol
 from seecer.cpl.mvalues import values_of
 from seecer.cpl.natives import NATIVES, NativeError, lisp_list, truthy
 from seecer.cpl.values import (
+    FLUENT_OPERATORS,
     DesignatorValue,
     Failure,
+    FluentNet,
     condition_isa,
     from_plain,
+    is_fluent,
     lisp_text,
 )
 from seecer.errors import Span
@@ -127,6 +130,23 @@ def run(
     return Interpreter(program, world, max_steps).run(entry, args)
 
 
+@dataclass
+class _Watch:
+    """A `c.Monitored` running: its node, its monitors' fluents and its env."""
+
+    node: c.Monitored
+    fluents: tuple[Any, ...]
+    env: Env
+
+
+class _Ended(Exception):
+    """A wait-for monitor found its fluent true: the watched code ends."""
+
+    def __init__(self, watch: _Watch) -> None:
+        super().__init__("wait-for ended")
+        self.watch = watch
+
+
 class Interpreter:
     """Evaluates core expressions; one instance per run."""
 
@@ -141,6 +161,9 @@ class Interpreter:
         # Called every POLL_STEPS evaluation steps (a deadline, Ctrl-C: may raise).
         self.poll: Callable[[], None] | None = None
         self._check_at = min(max_steps, POLL_STEPS)
+        # The whenever / wait-for monitors of the code running (see `_monitored`): each
+        # with its fluents' values and its env; none while one of them fires.
+        self._monitors: list[_Watch] = []
         self.dispatch: dict[type, Callable[[Any, Env], Any]] = {
             c.Const: lambda e, env: e.value,
             c.VarRef: self._var,
@@ -155,7 +178,8 @@ class Interpreter:
             c.ReturnFrom: self._return_from,
             c.Loop: self._loop,
             c.Designator: self._designator,
-            c.Perform: self._perform,
+            c.Perform: self._perform_watched,
+            c.Monitored: self._monitored,
             c.Par: self._par,
             c.SeqPlan: lambda e, env: self._seq(e.children, env),
             c.Pursue: lambda e, env: self.eval(e.children[0], env) if e.children else None,
@@ -310,6 +334,12 @@ class Interpreter:
             if fn in self.program.functions:
                 f = self.program.functions[fn]
                 return self._invoke(fn, f.params, f.body, Env(), args, span)
+            if fn in FLUENT_OPERATORS and any(is_fluent(a) for a in args):
+                return FluentNet(fn, tuple(args))  # CPL's operators on fluents
+            if fn == "VALUE" and len(args) == 1 and isinstance(args[0], FluentNet):
+                net = args[0]
+                values = [self.apply("VALUE", [a], span) for a in net.args]
+                return self.apply(net.fn, values, span)
             if fn in NATIVES:
                 try:
                     return NATIVES[fn](*args)
@@ -370,6 +400,42 @@ class Interpreter:
         self.trace.performs.append(Performed(plain, self.clock))
         self.clock += 1
         return from_plain(self.world.perform(plain))
+
+    def _perform_watched(self, e: c.Perform, env: Env) -> Any:
+        if self._monitors:
+            self._fire(e.span)
+        return self._perform(e, env)
+
+    def _monitored(self, e: c.Monitored, env: Env) -> Any:
+        """Run the body with its monitors watching (see `c.Monitored`)."""
+        watch = _Watch(e, tuple(self.eval(m.fluent, env) for m in e.monitors), env)
+        self._monitors.append(watch)
+        try:
+            self._fire(e.span)
+            value = self.eval(e.body, env)
+            self._fire(e.span)
+            return value
+        except _Ended as ended:
+            if ended.watch is not watch:
+                raise
+            return True  # the value of the wait-for that ended it
+        finally:
+            self._monitors.remove(watch)
+
+    def _fire(self, span: Span | None) -> None:
+        """At a point of the watched code: each monitor's fluent is read; a whenever's
+        body runs while it is true (read again after each run), a true wait-for ends
+        its watched code."""
+        watches, self._monitors = self._monitors, []
+        try:
+            for watch in watches:
+                for monitor, fluent in zip(watch.node.monitors, watch.fluents, strict=True):
+                    while self._truthy(self.apply("VALUE", [fluent], span), monitor.span):
+                        if monitor.body is None:
+                            raise _Ended(watch)
+                        self.eval(monitor.body, watch.env)
+        finally:
+            self._monitors = watches
 
     def _par(self, e: c.Par, env: Env) -> Any:
         start = end = self.clock

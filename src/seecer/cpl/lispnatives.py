@@ -930,6 +930,11 @@ IMPURE = frozenset(
         "%STREAM-WRITE",
         "%STREAM-CONTENTS",
         "GENSYM",
+        # fluents: a cell is changed; reading a fluent network calls its function
+        "%SETF-VALUE",
+        "VALUE",
+        "WAIT-FOR",
+        "%WAIT-FOREVER",
     }
 )
 

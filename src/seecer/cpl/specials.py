@@ -440,19 +440,12 @@ def _children(ex: ExpansionContext, form: SList, scope: Scope) -> tuple[c.Expr, 
     return ex.exprs(form.items[1:], scope)
 
 
-@special("PAR")
-def _par(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
-    return c.Par(_children(ex, form, scope), form.span)
+# `par` and `pursue` are in clforms.py (their whenever / wait-for children).
 
 
 @special("SEQ")
 def _seqplan(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     return c.SeqPlan(_children(ex, form, scope), form.span)
-
-
-@special("PURSUE")
-def _pursue(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
-    return c.Pursue(_children(ex, form, scope), form.span)
 
 
 @special("TRY-IN-ORDER")

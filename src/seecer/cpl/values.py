@@ -211,3 +211,40 @@ def lisp_text(value: Any, escape: bool = True) -> str:
             return value.message  # `~a` of a condition is its report
         return f"#<{value.type} {value.message}>"
     return str(value)
+
+
+# ---------------------------------------------------------------- CPL fluents
+
+
+class Fluent:
+    """`cpl:make-fluent`: a mutable cell (in a sequential run only the plan changes it)."""
+
+    def __init__(self, name: object, value: object) -> None:
+        self.name = name
+        self.value = value
+
+    def __repr__(self) -> str:
+        return f"#<FLUENT {self.name}>"
+
+
+class FluentNet:
+    """A fluent network (`fl-funcall`, `fl-and`, `(< fluent x)`, `pulsed`, ...): its value,
+    read with `value`, is `fn` applied to the current values of `args` (fluents are read,
+    other values are themselves).  The interpreter computes it (`fn` may be plan code)."""
+
+    def __init__(self, fn: object, args: tuple[object, ...]) -> None:
+        self.fn = fn
+        self.args = args
+
+    def __repr__(self) -> str:
+        return "#<FLUENT-NET>"
+
+
+#: Operators CPL makes fluent-aware: given a fluent, they return a fluent network.
+FLUENT_OPERATORS = frozenset(
+    {"<", ">", "<=", ">=", "=", "/=", "+", "-", "*", "/", "EQ", "EQL", "EQUAL", "NOT", "MEMBER"}
+)
+
+
+def is_fluent(x: object) -> bool:
+    return isinstance(x, Fluent | FluentNet)

@@ -26,7 +26,9 @@ from seecer.cpl.values import DesignatorValue, DottedList, Pose, Vec3
 from seecer.errors import Span
 
 #: Built-ins that only build data: an opaque argument is just stored.
-CONSTRUCTORS = frozenset({"LIST", "LIST*", "CONS", "IDENTITY", "VECTOR"})
+CONSTRUCTORS = frozenset(
+    {"LIST", "LIST*", "CONS", "IDENTITY", "VECTOR", "MAKE-FLUENT", "%FLUENT-NET", "%FL-APPLY"}
+)
 #: Built-ins that take lists apart without looking at their elements: an opaque value
 #: inside a list argument is passed on; only an argument that is itself opaque matters.
 STRUCTURAL = frozenset(
@@ -49,6 +51,9 @@ DERIVED = frozenset(
     | {"PRINC-TO-STRING", "PRIN1-TO-STRING", "WRITE-TO-STRING", "PARSE-INTEGER"}
     | {"X", "Y", "Z", "W", "ORIGIN", "ORIENTATION", "TRANSLATION", "ROTATION", "FRAME-ID"}
     | {"MAKE-3D-VECTOR", "MAKE-QUATERNION", "MAKE-POSE", "MAKE-POSE-STAMPED"}
+    # CPL fluents: an external's value read as a fluent may be anything (another thread
+    # changes it); waiting for it ends when it becomes true
+    | {"VALUE", "WAIT-FOR", "%FL-AND", "%FL-OR"}
 )
 
 
