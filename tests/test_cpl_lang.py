@@ -16,7 +16,7 @@ from typing import Any
 
 import pytest
 
-from seecer.cpl.errors import CplError
+from seecer.cpl.errors import CplError, StepLimit
 from seecer.cpl.expand import expand_program
 from seecer.cpl.forms import Keyword, Symbol
 from seecer.cpl.interp import run
@@ -445,8 +445,10 @@ def test_fluents_single_threaded() -> None:
     assert concrete(FLUENTS, A) == A
     e = err(FLUENTS, None)
     assert "WAIT-FOR: the fluent is false" in e.message and "not supported" in e.message
+    # a whenever alone: its body may run, then the run waits forever (a cut: Unknown)
     e = err("(defun main (f)\n  (cpl:whenever (f) 1))", None)
-    assert "WHENEVER is not supported" in e.message and e.span.line == 2
+    assert isinstance(e, StepLimit) and e.span.line == 2
+    assert e.message == "WHENEVER never returns: the run would wait here forever"
 
 
 def test_common_lisp_library_functions() -> None:

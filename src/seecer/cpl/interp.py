@@ -345,6 +345,10 @@ class Interpreter:
                     return NATIVES[fn](*args)
                 except (NativeError, TypeError) as exc:
                     raise CplError(f"{fn}: {exc}", span) from exc
+                except StepLimit as exc:  # a native that cuts the path: located here
+                    if exc.span is None:
+                        exc.span = span
+                    raise
             raise CplError(f"unknown function {fn}", span)
         if isinstance(fn, Closure):
             return self._invoke("LAMBDA", fn.params, fn.body, fn.env, args, span)
