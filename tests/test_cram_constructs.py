@@ -14,6 +14,7 @@ from pathlib import Path
 from plan_oracle import oracle
 
 from seecer.cli import main
+from seecer.cpl.forms import Keyword
 from seecer.verify.sequence import Verdict
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -67,9 +68,7 @@ def check(tmp_path: Path, capsys, text: str, *flags: str) -> tuple[int, str]:
 ARITH = "(go-left) (when (> (+ @ 1) 5) (clean-if-dirty)) (go-right) (clean-if-dirty)"
 
 
-def test_arithmetic_on_an_external_gives_an_external_both_sides_explored(
-    tmp_path, capsys
-) -> None:
+def test_arithmetic_on_an_external_gives_an_external_both_sides_explored(tmp_path, capsys) -> None:
     code, data = verify(tmp_path, capsys, _plan(ARITH, ["(btr:simulate)"]))
     # the oracle: 10 cleans the left room, 0 skips it (a dirty room is left)
     assert oracle_unsafe(tmp_path, ARITH, ("10",)) is False
@@ -79,9 +78,7 @@ def test_arithmetic_on_an_external_gives_an_external_both_sides_explored(
     assert any("external btr:simulate via >" in s for s in steps), steps
 
 
-def test_an_unsafe_action_behind_arithmetic_on_an_external_is_never_safe(
-    tmp_path, capsys
-) -> None:
+def test_an_unsafe_action_behind_arithmetic_on_an_external_is_never_safe(tmp_path, capsys) -> None:
     # the only unsafe run is where (* x 2) is below 3: cleaning is skipped then
     body = (
         "(go-left) (let ((n (* @ 2))) (unless (< n 3) (clean-if-dirty)))"
@@ -93,10 +90,140 @@ def test_an_unsafe_action_behind_arithmetic_on_an_external_is_never_safe(
     assert (code, data["verdict"]) == (1, "unsafe")
 
 
-def test_a_safe_plan_stays_safe_when_an_external_only_feeds_arithmetic(
-    tmp_path, capsys
-) -> None:
+def test_a_safe_plan_stays_safe_when_an_external_only_feeds_arithmetic(tmp_path, capsys) -> None:
     body = "(let ((n (1+ @))) (go-left) (clean-if-dirty) (go-right) (clean-if-dirty) (list n))"
     assert oracle_unsafe(tmp_path, body, ("0",)) is False
     code, data = verify(tmp_path, capsys, _plan(body, ["(btr:simulate)"]))
     assert (code, data["verdict"]) == (0, "safe")
+
+
+# ------------------------------------------------------------ CPL fluents
+
+
+def test_fluent_networks_are_read_when_their_value_is() -> None:
+    from test_cpl_lang import concrete
+
+    text = """
+    (defun main ()
+      (let* ((f (cpl:make-fluent :value 1))
+             (sum (cpl:fl-funcall #'+ f 10))
+             (small (< f 3))
+             (both (cpl:fl-and small (cpl:pulsed f))))
+        (let ((before (list (cpl:value sum) (cpl:value small) (cpl:value both))))
+          (setf (cpl:value f) 5)
+          (list before (cpl:value sum) (cpl:value small) (cpl:value both)
+                (cpl:value (cpl:fl-apply #'list f '(7)))))))
+    """
+    assert concrete(text) == ((11, True, True), 15, None, None, (5, 7))
+
+
+def test_a_wait_for_child_ends_the_pursue_where_its_fluent_is_true() -> None:
+    from test_cpl_lang import concrete
+
+    text = """
+    (defun main ()
+      (let ((f (cpl:make-fluent :value nil)) (log nil))
+        (cpl:pursue
+          (cpl:wait-for f)
+          (progn (push :a log) (setf (cpl:value f) t) (push :b log)))
+        (let ((g (cpl:make-fluent :value nil)) (n 0))
+          (cpl:pursue
+            (cpl:whenever ((cpl:fl-funcall #'null g)) (incf n) (setf (cpl:value g) 3))
+            (push :c log))
+          (list (reverse log) n))))
+    """
+    # no perform inside: the wait-for is read where the body starts (false) and where
+    # it ends; the whenever fires at the start while g is NIL: once (its body sets g)
+    assert concrete(text) == ((Keyword("A"), Keyword("B"), Keyword("C")), 1)
+
+
+WHENEVER_UNSAFE = """
+(defun main ()
+  (go-left) (clean-if-dirty)
+  (cpl:pursue
+    (cpl:whenever ((cpl:fl-funcall #'btr:bumped cram-tf:*bumper*))
+      (return-from main nil))
+    (go-right))
+  (clean-if-dirty))
+"""
+#: the same, one plan per point where the whenever may fire (or never): the oracle
+WHENEVER_UNSAFE_ORDERS = [
+    "(go-left) (clean-if-dirty) (return-from main nil)",
+    "(go-left) (clean-if-dirty) (go-right) (return-from main nil)",
+    "(go-left) (clean-if-dirty) (go-right) (clean-if-dirty)",
+]
+WHENEVER_SAFE = WHENEVER_UNSAFE.replace(
+    "(return-from main nil))", "(go-right) (clean-if-dirty) (return-from main nil))"
+)
+WHENEVER_SAFE_ORDERS = [
+    "(go-left) (clean-if-dirty) (go-right) (clean-if-dirty) (return-from main nil)",
+    "(go-left) (clean-if-dirty) (go-right) (go-right) (clean-if-dirty) (return-from main nil)",
+    "(go-left) (clean-if-dirty) (go-right) (clean-if-dirty)",
+]
+
+
+def _oracle_orders(tmp_path: Path, orders: list[str]) -> bool:
+    runs = []
+    for i, body in enumerate(orders):
+        plan = tmp_path / f"order-{i}.lisp"
+        plan.write_text(HELPERS + f"(defun main () {body})\n", encoding="utf-8")
+        runs.extend(oracle(plan, ENV))
+    return any(r.verdict is Verdict.UNSAFE for r in runs)
+
+
+def test_a_whenever_over_an_external_fluent_fires_at_every_point(tmp_path, capsys) -> None:
+    assert _oracle_orders(tmp_path, WHENEVER_UNSAFE_ORDERS) is True
+    assert _oracle_orders(tmp_path, WHENEVER_SAFE_ORDERS) is False
+    code, data = verify(tmp_path, capsys, HELPERS + WHENEVER_UNSAFE, "unsafe")
+    assert (code, data["verdict"]) == (1, "unsafe")
+    # it fires before go-right, or after it and before the pursue ends
+    ends = {
+        tuple(a for step in cx["actions"].values() for a in step)[-1]
+        for cx in data["counterexamples"]
+    }
+    assert ends == {"Clean()", "Detect()", "Right()"}
+    code, data = verify(tmp_path, capsys, HELPERS + WHENEVER_SAFE, "safe")
+    assert (code, data["verdict"]) == (0, "safe")
+
+
+WAIT_FOR = """
+(defun main ()
+  (go-left)
+  (cpl:pursue
+    (cpl:wait-for (cpl:fl-funcall #'btr:battery-low cram-tf:*battery*))
+    (progn (clean-if-dirty) (go-right) (clean-if-dirty)))
+  %s)
+"""
+
+
+def test_a_wait_for_on_an_external_fluent_may_end_the_pursue_anywhere(tmp_path, capsys) -> None:
+    assert _oracle_orders(tmp_path, ["(go-left)", "(go-left) (clean-if-dirty)"]) is True
+    code, data = verify(tmp_path, capsys, HELPERS + WAIT_FOR % "", "early")
+    assert (code, data["verdict"]) == (1, "unsafe")
+    # the rest of the plan cleans both rooms wherever the pursue ended: Safe
+    rest = "(go-left) (clean-if-dirty) (go-right) (clean-if-dirty)"
+    assert _oracle_orders(tmp_path, [f"(go-left) {rest}", f"(go-left) (go-right) {rest}"]) is False
+    code, data = verify(tmp_path, capsys, HELPERS + WAIT_FOR % rest, "rest")
+    assert (code, data["verdict"]) == (0, "safe")
+
+
+def test_check_accepts_the_fluent_constructs_and_names_the_rest(tmp_path, capsys) -> None:
+    text = (
+        HELPERS
+        + WHENEVER_UNSAFE
+        + """
+(defun watch (f)
+  (let ((near (< (cpl:fl-funcall #'abs (cpl:fl-funcall #'- f 1)) 0.1)))
+    (cpl:par (cpl:whenever ((cpl:pulsed near)) (return)) (clean))
+    (cpl:wait-for (cpl:fl-or near (cpl:fl-not near)))))
+"""
+    )
+    code, out = check(tmp_path, capsys, text)
+    assert code == 0, out
+    assert out.splitlines()[-1].startswith("supported: 6 of 6 functions expand, 0 errors")
+    code, out = check(tmp_path, capsys, "(defun main (f) (cpl:fl-value-changed f))\n")
+    assert code == 2
+    assert (
+        "c.lisp:1:17: FL-VALUE-CHANGED is not supported: it needs fluents that change"
+        " while the plan runs, and seecer runs a plan sequentially"
+    ) in out

@@ -543,11 +543,11 @@ def _wait_forever(what: object) -> object:
 
 
 register("MAKE-FLUENT", _make_fluent, 0, None, frozenset())
-register("VALUE", _fluent_value, 1, 1, frozenset())
+register("VALUE", _fluent_value, 1, 1)  # an external's value read: a fresh one each time
 register("%SETF-VALUE", _set_fluent_value, 2, 2, frozenset({1}))
 register("WAIT-FOR", _wait_for, 1, 3)
-register("%FLUENT-NET", _fluent_net, 1, None)
-register("%FL-APPLY", _fl_apply, 1, None)
+register("%FLUENT-NET", _fluent_net, 1, None, frozenset())  # symbolic arguments kept
+register("%FL-APPLY", _fl_apply, 1, None, frozenset())
 register("%FL-AND", _fl_and, 0, None)
 register("%FL-OR", _fl_or, 0, None)
 register("%WAIT-FOREVER", _wait_forever, 1, 1)

@@ -217,8 +217,7 @@ def _with_projected_task_tree(ex: ExpansionContext, form: SList, scope: Scope) -
     best = Symbol("%SEECER-BEST", None, sp)
     bindings = SList(
         tuple(
-            SList((n, _call("NTH", _number(i, sp), best, span=sp)), sp)
-            for i, n in enumerate(names)
+            SList((n, _call("NTH", _number(i, sp), best, span=sp)), sp) for i, n in enumerate(names)
         ),
         sp,
     )

@@ -26,9 +26,7 @@ from seecer.cpl.values import DesignatorValue, DottedList, Pose, Vec3
 from seecer.errors import Span
 
 #: Built-ins that only build data: an opaque argument is just stored.
-CONSTRUCTORS = frozenset(
-    {"LIST", "LIST*", "CONS", "IDENTITY", "VECTOR", "MAKE-FLUENT", "%FLUENT-NET", "%FL-APPLY"}
-)
+CONSTRUCTORS = frozenset({"LIST", "LIST*", "CONS", "IDENTITY", "VECTOR"})
 #: Built-ins that take lists apart without looking at their elements: an opaque value
 #: inside a list argument is passed on; only an argument that is itself opaque matters.
 STRUCTURAL = frozenset(
