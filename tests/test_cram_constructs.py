@@ -227,3 +227,109 @@ def test_check_accepts_the_fluent_constructs_and_names_the_rest(tmp_path, capsys
         "c.lisp:1:17: FL-VALUE-CHANGED is not supported: it needs fluents that change"
         " while the plan runs, and seecer runs a plan sequentially"
     ) in out
+
+
+# ------------------------------------------------------------ CRAM macros of unread packages
+
+ALL_CLEAN = "(go-left) (clean-if-dirty) (go-right) (clean-if-dirty)"
+
+RETRY = """
+(defun main ()
+  %s
+  (handler-case
+      (let ((?loc (btr:some-location)))
+        (cpl:with-retry-counters ((tries 1))
+          (cpl:with-failure-handling
+              ((cpl:simple-plan-failure (e)
+                 (common-fail:retry-with-loc-designator-solutions ?loc tries
+                     (:error-object-or-string e :warning-namespace (demo nav)
+                      :reset-designators (list ?loc) %s)
+                   %s)))
+            (cpl:fail "unreachable"))))
+    (common-fail:environment-unreachable () %s)
+    (cpl:plan-failure () nil)))
+"""
+
+
+def _retry(body: str, rethrow: str = "", handler: str = "nil") -> str:
+    return HELPERS + RETRY % (ALL_CLEAN, rethrow, body, handler)
+
+
+def test_a_retry_macro_runs_its_body_zero_or_more_times(tmp_path, capsys) -> None:
+    # the oracle: the body once (one retry counter), or never
+    assert _oracle_orders(tmp_path, [ALL_CLEAN, f"{ALL_CLEAN} (clean)"]) is True
+    assert _oracle_orders(tmp_path, [ALL_CLEAN, f"{ALL_CLEAN} (clean-if-dirty)"]) is False
+    code, data = verify(tmp_path, capsys, _retry("(clean)"), "unsafe")
+    assert (code, data["verdict"]) == (1, "unsafe")
+    cleans = {
+        sum(a == "Clean()" for step in cx["actions"].values() for a in step)
+        for cx in data["counterexamples"]
+        if [v["property"] for v in cx["violations"]] == ["NoCleanWhenClean"]
+    }
+    assert cleans == {1, 2, 3}  # the retry body's clean after 0, 1 or 2 of its own
+    code, data = verify(tmp_path, capsys, _retry("(clean-if-dirty)"), "safe")
+    assert (code, data["verdict"]) == (0, "safe")
+
+
+def test_a_retry_macro_rethrows_the_failure_it_is_given(tmp_path, capsys) -> None:
+    rethrow = ":rethrow-failure 'common-fail:environment-unreachable"
+    code, data = verify(tmp_path, capsys, _retry("nil", rethrow, "(clean)"), "rethrow")
+    assert (code, data["verdict"]) == (1, "unsafe")  # only the rethrown failure cleans
+    code, data = verify(tmp_path, capsys, _retry("nil", "", "(clean)"), "no-rethrow")
+    assert (code, data["verdict"]) == (0, "safe")
+
+
+PROJECTED = """
+(defun main ()
+  %s
+  (let ((?a nil) (?seen nil))
+    (proj-reasoning:with-projected-task-tree (?a) 3
+        #'proj-reasoning:pick-best-parameters-by-distance
+      (when ?a (clean))
+      (setf ?seen t))
+    (when ?seen %s)))
+"""
+
+
+def test_with_projected_task_tree_runs_its_body_with_picked_parameters(tmp_path, capsys) -> None:
+    # projected: ?a stays NIL; otherwise it is the picked parameter (an external value)
+    code, data = verify(tmp_path, capsys, HELPERS + PROJECTED % (ALL_CLEAN, "nil"), "picked")
+    assert (code, data["verdict"]) == (1, "unsafe")
+    steps = [str(s) for cx in data["counterexamples"] for s in cx["path"]]
+    assert any("external proj-reasoning:pick-best-parameters-by-distance" in s for s in steps)
+    # the body always runs (for real) once: code after it sees what it set
+    text = (HELPERS + PROJECTED % (ALL_CLEAN, "(clean)")).replace("(when ?a (clean))", "")
+    code, data = verify(tmp_path, capsys, text, "after")
+    assert (code, data["verdict"]) == (1, "unsafe")
+    text = (HELPERS + PROJECTED % (ALL_CLEAN, "nil")).replace("(when ?a (clean))", "")
+    code, data = verify(tmp_path, capsys, text, "nothing")
+    assert (code, data["verdict"]) == (0, "safe")
+
+
+def test_check_expands_the_cram_macros_and_refuses_unknown_ones(tmp_path, capsys) -> None:
+    projected = (PROJECTED % ("nil", "nil")).replace("(defun main ()", "(defun projected ()")
+    code, out = check(tmp_path, capsys, _retry("(clean)") + projected)
+    assert code == 0, out
+    assert out.splitlines()[-1] == (
+        "supported: 6 of 6 functions expand, 0 errors, 0 warnings, 7 externals"
+    )
+    assert "external function common-fail:next-different-location-solution" in out
+    assert "external function desig:reset" in out
+    code, out = check(tmp_path, capsys, "(defun main () (proj-reasoning:with-other (x) (f)))\n")
+    assert code == 2
+    assert "c.lisp:1:16: unsupported form PROJ-REASONING:WITH-OTHER: an unknown macro" in out
+
+
+def test_setting_part_of_a_list_a_function_returned_cuts_the_path(tmp_path, capsys) -> None:
+    body = (
+        "(let ((props (list (list :arm :left)))) (go-left) "
+        "(setf (cadr (find :arm props :key #'car)) :right) (clean-if-dirty))"
+    )
+    code, out = check(tmp_path, capsys, HELPERS + f"(defun main () {body})\n")
+    assert code == 0, out
+    code, data = verify(tmp_path, capsys, HELPERS + f"(defun main () {body})\n")
+    assert (code, data["verdict"]) == (3, "unknown")
+    assert data["reasons"] == [
+        f"1 path cut at {tmp_path / 'p.lisp'}:8:78: setting a part of a list a function"
+        " returned (it may be shared) is not modelled"
+    ]

@@ -18,7 +18,7 @@ from collections.abc import Callable
 from seecer.cpl import core as c
 from seecer.cpl import designators, lambdalist
 from seecer.cpl.context import ExpansionContext
-from seecer.cpl.errors import StepLimit
+from seecer.cpl.errors import NotModelled
 from seecer.cpl.forms import Form, Keyword, SList, String, Symbol, head_name, show
 from seecer.cpl.lispnatives import register
 from seecer.cpl.lowering import datum, error, let, nargs, slist, symbol
@@ -539,7 +539,7 @@ def _fl_or(*values: object) -> object:
 
 
 def _wait_forever(what: object) -> object:
-    raise StepLimit(f"{what} never returns: the run would wait here forever", None)
+    raise NotModelled(f"{what} never returns: the run would wait here forever", None)
 
 
 register("MAKE-FLUENT", _make_fluent, 0, None, frozenset())

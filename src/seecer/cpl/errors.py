@@ -16,3 +16,15 @@ class StepLimit(CplError):
     the plan verifier's reasons name it ("at depth 1000", "--max-depth")."""
 
     cut: tuple[str, str] | None = None
+
+
+class NotModelled(StepLimit):
+    """A run reached something seecer does not model (a whenever that never returns,
+    a write into a list that may be shared): the path is cut (verdict Unknown), and the
+    verifier's reason names it and where (`locate`)."""
+
+    def locate(self, span: object) -> None:
+        """Place the cut at the call that raised it."""
+        if self.span is None:
+            self.span = span  # type: ignore[assignment]
+        self.cut = (f"at {self.span}: {self.message}", "")

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from typing import Any, Protocol
 
 from seecer.cpl import core as c
-from seecer.cpl.errors import CplError, StepLimit
+from seecer.cpl.errors import CplError, NotModelled, StepLimit
 from seecer.cpl.forms import Keyword, Symbol
 from seecer.cpl.mvalues import values_of
 from seecer.cpl.natives import NATIVES, NativeError, lisp_list, truthy
@@ -345,9 +345,8 @@ class Interpreter:
                     return NATIVES[fn](*args)
                 except (NativeError, TypeError) as exc:
                     raise CplError(f"{fn}: {exc}", span) from exc
-                except StepLimit as exc:  # a native that cuts the path: located here
-                    if exc.span is None:
-                        exc.span = span
+                except NotModelled as exc:  # a native that cuts the path: located here
+                    exc.locate(span)
                     raise
             raise CplError(f"unknown function {fn}", span)
         if isinstance(fn, Closure):

@@ -19,7 +19,7 @@ from seecer.cpl import core as c
 from seecer.cpl.builtins import BUILTINS
 from seecer.cpl.clos import setf_name
 from seecer.cpl.context import ExpansionContext
-from seecer.cpl.errors import StepLimit
+from seecer.cpl.errors import NotModelled
 from seecer.cpl.forms import Form, SList, Symbol, head_name, show
 from seecer.cpl.lispnatives import register
 from seecer.cpl.lowering import error, let, nargs, seq, symbol
@@ -185,7 +185,7 @@ _PLACES = frozenset({"CAR", "CDR", "REST", "NTH", "GETF", "VALUE", *_NTH, *_MUTA
 
 
 def _shared_setf(_: object) -> object:
-    raise StepLimit(
+    raise NotModelled(
         "setting a part of a list a function returned (it may be shared) is not modelled",
         None,
     )
