@@ -210,8 +210,8 @@ def test_program_definitions() -> None:
     [
         ("(defun f ()\n  (print ?pos))", "unbound variable ?POS", 2, 10),
         (
-            "(defun f ()\n  (handler-bind () 1))",
-            "unknown function or unsupported form HANDLER-BIND",
+            "(defun f ()\n  (symbol-macrolet () 1))",
+            "unknown function or unsupported form SYMBOL-MACROLET",
             2,
             3,
         ),

@@ -211,8 +211,10 @@ def test_clos_errors_are_located() -> None:
     e = err("(defclass k () ())\n(defun main () (make-instance 'nope))")
     assert "unknown function or unsupported form MAKE-INSTANCE" in e.message
     assert e.span.line == 2
-    e = err("(defgeneric m (x))\n(defmethod m :before ((x integer)) x)\n(defun main () 1)")
-    assert "method qualifier :BEFORE is not supported" in e.message and e.span.line == 2
+    # :before / :after / :around combine (test_cram_constructs); another combination's
+    # qualifiers on a generic of the files read are not supported
+    e = err("(defgeneric m (x))\n(defmethod m :heuristics 20 ((x integer)) x)\n(defun main () 1)")
+    assert "method qualifier :HEURISTICS is not supported" in e.message and e.span.line == 2
     # methods of another file's generic, one with its method combination's qualifiers:
     # the generic is unknown here (what runs depends on that file)
     text = """(defmethod other:effort :heuristics 20 ((k (eql :a))) 50)

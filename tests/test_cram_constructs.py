@@ -333,3 +333,124 @@ def test_setting_part_of_a_list_a_function_returned_cuts_the_path(tmp_path, caps
         f"1 path cut at {tmp_path / 'p.lisp'}:8:78: setting a part of a list a function"
         " returned (it may be shared) is not modelled"
     ]
+
+
+# ------------------------------------------------------------ CLOS method qualifiers
+
+TIDY = """
+(defclass robot () ())
+(defgeneric tidy (r))
+(defmethod tidy ((r robot)) (clean-if-dirty))
+%s
+(defun main () (go-left) (tidy (make-instance 'robot)) (go-right) (clean-if-dirty))
+"""
+
+
+def test_a_before_method_that_performs_is_counted(tmp_path, capsys) -> None:
+    orders = ["(go-left) (clean) (clean-if-dirty) (go-right) (clean-if-dirty)"]
+    assert _oracle_orders(tmp_path, orders) is True
+    before = "(defmethod tidy :before ((r robot)) (clean))"
+    code, data = verify(tmp_path, capsys, HELPERS + TIDY % before, "before")
+    assert (code, data["verdict"]) == (1, "unsafe")
+    assert {
+        tuple(a for step in cx["actions"].values() for a in step)[:2]
+        for cx in data["counterexamples"]
+    } == {("Left()", "Clean()")}
+    code, data = verify(tmp_path, capsys, HELPERS + TIDY % "", "plain")
+    assert (code, data["verdict"]) == (0, "safe")
+    # an :after method that cleans again after the primary cleaned
+    after = "(defmethod tidy :after ((r robot)) (clean))"
+    code, data = verify(tmp_path, capsys, HELPERS + TIDY % after, "after")
+    assert (code, data["verdict"]) == (1, "unsafe")
+    # an :around method that does not call the next method skips the cleaning
+    around = "(defmethod tidy :around ((r robot)) nil)"
+    code, data = verify(tmp_path, capsys, HELPERS + TIDY % around, "around")
+    assert (code, data["verdict"]) == (1, "unsafe")
+    assert all(
+        [v["property"] for v in cx["violations"]] == ["AllClean"] for cx in data["counterexamples"]
+    )
+
+
+def test_a_qualified_method_on_a_generic_of_an_unread_file_still_runs(tmp_path, capsys) -> None:
+    # the generic's primary methods are elsewhere: an external; the :before here runs
+    text = HELPERS + (
+        "(defmethod cram-tf:prepare :before (x) (declare (ignore x)) (clean))\n"
+        "(defun main () (go-left) (cram-tf:prepare 1) (clean-if-dirty)"
+        " (go-right) (clean-if-dirty))\n"
+    )
+    code, out = check(tmp_path, capsys, text)
+    assert code == 0, out
+    assert "c.lisp:8:1: note: external function prepare%primary" in out
+    code, data = verify(tmp_path, capsys, text)
+    assert (code, data["verdict"]) == (1, "unsafe")
+
+
+COMBINATION = """
+(defvar *log* nil)
+(defclass animal () ())
+(defclass dog (animal) ())
+(defgeneric speak (x))
+(defmethod speak ((x animal)) (push :an *log*) :a)
+(defmethod speak ((x dog)) (push :dg *log*) (list :d (call-next-method)))
+(defmethod speak :before ((x animal)) (push :ba *log*))
+(defmethod speak :before ((x dog)) (push :bd *log*))
+(defmethod speak :after ((x animal)) (push :fa *log*))
+(defmethod speak :after ((x dog)) (push :fd *log*))
+(defmethod speak :around ((x dog))
+  (push :rd *log*) (list :around (next-method-p) (call-next-method)))
+(defmethod speak :around ((x animal)) (push :ra *log*) (call-next-method))
+(defun main ()
+  (format t "~a~%" (speak (make-instance 'dog)))
+  (format t "~a~%" (reverse *log*))
+  (setf *log* nil)
+  (format t "~a ~a~%" (speak (make-instance 'animal)) (reverse *log*)))
+"""
+
+HANDLERS_AND_SLOTS = """
+(defclass pt () ((x :initarg :x :accessor pt-x) (y :initarg :y)))
+(defvar *log* nil)
+(defun risky (n) (when (> n 1) (error "too big ~a" n)) n)
+(defun main ()
+  (let ((p (make-instance 'pt :x 1 :y 2)))
+    (with-slots (x (why y)) p
+      (setf x (+ x why))
+      (incf why 10)
+      (format t "~a ~a~%" x why))
+    (with-accessors ((px pt-x)) p
+      (setf px (* px 2))
+      (format t "~a ~a ~a~%" px (slot-value p 'y) '(x why)))
+    (format t "~a~%"
+      (block done
+        (handler-bind ((error (lambda (c) (declare (ignore c)) (push :first *log*)))
+                       (simple-error
+                         (lambda (c) (declare (ignore c)) (push :second *log*)
+                           (return-from done :caught))))
+          (risky 1)
+          (risky 5))))
+    (format t "~a~%"
+      (handler-case
+          (handler-bind ((error (lambda (c) (declare (ignore c)) (push :declined *log*))))
+            (risky 7))
+        (error (e) (format nil "outer: ~a" e))))
+    (format t "~a~%" (reverse *log*))))
+"""
+
+
+def test_method_combination_handler_bind_and_with_slots_print_as_in_sbcl(tmp_path) -> None:
+    import shutil
+
+    import pytest
+
+    if shutil.which("sbcl") is None:
+        pytest.skip("sbcl is not installed (apt-get install sbcl)")
+    from test_sbcl_oracle import same
+
+    same(COMBINATION, tmp_path)
+    same(HANDLERS_AND_SLOTS, tmp_path)
+
+
+def test_with_slots_refuses_a_slot_variable_bound_again(tmp_path, capsys) -> None:
+    text = "(defun main (p)\n  (with-slots (x) p (let ((x 1)) x)))\n"
+    code, out = check(tmp_path, capsys, text)
+    assert code == 2
+    assert "c.lisp:2:21: WITH-SLOTS: its variable X is bound again inside (not supported)" in out

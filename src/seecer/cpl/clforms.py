@@ -280,6 +280,106 @@ def _handler_case(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     return c.Block(out, c.Let(state, c.Seq((inner, dispatch), sp), sp), sp)
 
 
+@special("HANDLER-BIND")
+def _handler_bind(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
+    """`(handler-bind ((type handler)...) body...)`: the handlers (functions, evaluated
+    first) are called with a condition of their type, in order; one that returns
+    normally declines and the condition goes on to outer handlers.  As seecer's
+    `with-failure-handling`, a handler runs where the handler-bind is, once the code
+    between has been left (its `unwind-protect` cleanups run first)."""
+    args = nargs(form, 1, None)
+    sp = form.span
+    bindings: list[tuple[str, c.Expr]] = []
+    handlers: list[c.Handler] = []
+    clauses = () if _is_nil(args[0]) else slist(args[0], "a list of (type handler)").items
+    for clause in clauses:
+        items = slist(clause, "a clause (type handler)").items
+        if len(items) != 2:
+            raise error("handler-bind clause must be (type handler)", clause)
+        fn, cvar = ex.fresh("HANDLER"), ex.fresh("C")
+        bindings.append((fn, ex.expr(items[1], scope)))
+        cs = clause.span
+        call = c.Call(c.VarRef(fn, cs), (c.VarRef(cvar, cs),), cs)
+        handlers.append(c.Handler(condition_type(items[0]), cvar, call, cs))
+    body = _body(ex, args[1:], scope, form)
+    return let(bindings, c.WithFailureHandling(tuple(handlers), body, sp), sp)
+
+
+#: forms that bind variables, and where their names are
+_BINDERS = ("LET", "LET*", "LAMBDA", "DOLIST", "DOTIMES", "MULTIPLE-VALUE-BIND")
+_BINDERS_2 = ("DESTRUCTURING-BIND",)
+
+
+def _bound_here(form: SList) -> list[str]:
+    """The variables a binding form binds (for the shadowing check of `with-slots`)."""
+    head = head_name(form)
+    items = form.items
+    if len(items) < 2 or not isinstance(items[1], SList):
+        return []
+    spec = items[1].items
+    if head in ("LET", "LET*"):
+        spec = tuple(b.items[0] if isinstance(b, SList) and b.items else b for b in spec)
+    elif head in ("DOLIST", "DOTIMES"):
+        spec = spec[:1]
+    return [x.name for x in spec if isinstance(x, Symbol)]
+
+
+def _symbol_macros(form: Form, table: dict[str, Form], where: Form) -> Form:
+    """`form` with each variable of `table` replaced by its expansion (the symbol
+    macros of `with-slots` / `with-accessors`); quoted data and function names stay."""
+    if isinstance(form, Symbol):
+        return table.get(form.name, form)
+    if not isinstance(form, SList) or not form.items:
+        return form
+    head = head_name(form)
+    if head in ("QUOTE", "FUNCTION"):
+        return form
+    if head in _BINDERS or head in _BINDERS_2:
+        again = [n for n in _bound_here(form) if n in table]
+        if again:
+            raise error(
+                f"{show(where.items[0])}: its variable {again[0]} is bound again inside"
+                " (not supported)",
+                form,
+            )
+    items = list(form.items)
+    first = 1 if isinstance(items[0], Symbol) else 0
+    rest = [_symbol_macros(x, table, where) for x in items[first:]]
+    return SList((*items[:first], *rest), form.span, form.tail)
+
+
+@special("WITH-SLOTS", "WITH-ACCESSORS")
+def _with_slots(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
+    """`(with-slots (slot (var slot)...) instance body...)` and `(with-accessors ((var
+    accessor)...) instance body...)`: the instance is evaluated once; each variable
+    stands for `(slot-value instance 'slot)` / `(accessor instance)`, which `setf`
+    writes through."""
+    args = nargs(form, 2, None)
+    sp = form.span
+    accessors = head_name(form) == "WITH-ACCESSORS"
+    tmp = ex.fresh("INSTANCE")
+    obj = Symbol(tmp, None, sp)
+    table: dict[str, Form] = {}
+    for spec in () if _is_nil(args[0]) else slist(args[0], "a list of slots").items:
+        if isinstance(spec, Symbol) and not accessors:
+            var, slot = spec, spec
+        else:
+            pair = slist(spec, "(variable name)").items
+            if len(pair) != 2:
+                raise error("a slot entry must be (variable name)", spec)
+            var, slot = symbol(pair[0], "a variable"), symbol(pair[1], "a name")
+        quote = SList((Symbol("QUOTE", None, sp), slot), sp)
+        access = (
+            SList((slot, obj), sp)
+            if accessors
+            else SList((Symbol("SLOT-VALUE", None, sp), obj, quote), sp)
+        )
+        table[var.name] = access
+    body = tuple(_symbol_macros(f, table, form) for f in args[2:])
+    inner = scope.with_var(tmp, tmp)
+    return c.Let(((tmp, ex.expr(args[1], scope)),), _body(ex, body, inner, form), sp)
+
+
 @special("IGNORE-ERRORS")
 def _ignore_errors(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     sp = form.span

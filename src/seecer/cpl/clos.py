@@ -9,23 +9,26 @@ ordinary `defun` forms over the `lispnatives` instance helpers.
   methods and the argument list before its own parameters; the generic is a defun
   that asks `%METHODS` for the applicable methods, most specific first (class and
   `eql` specializers, standard order), and applies the first.  `call-next-method`
-  and `next-method-p` use the hidden parameters.  Method qualifiers (`:before`,
-  `:after`, `:around`, other method combinations) are a located "not supported" for
-  a generic defined in the files read; a generic of another file that gets a
-  qualified method here is left undefined (a function seecer does not know), since
-  which method runs depends on the methods and combination of that file.
+  and `next-method-p` use the hidden parameters.  `:before`, `:after` and `:around`
+  methods combine as the standard method combination does (`_dispatchers`); a
+  generic no file read declares, whose primary methods are all in other files, calls
+  an external for them.  The qualifiers of other method combinations are a located
+  "not supported" for a generic defined in the files read; a generic of another file
+  that gets such a method here is left undefined (a function seecer does not know),
+  since which method runs depends on the methods and combination of that file.
 - `(setf (name args) v)` calls `%SETF-<name>` (accessors, defstruct slots, and
   `(defmethod (setf name) ...)`); see `places.py`.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
 from seecer.cpl import core as c
 from seecer.cpl.context import ExpansionContext
-from seecer.cpl.forms import Form, Keyword, SList, String, Symbol, show
+from seecer.cpl.forms import Form, Keyword, Number, SList, String, Symbol, show
 from seecer.cpl.lispnatives import Instance, LispClass, class_precedence, register
 from seecer.cpl.lowering import datum, error, nargs, slist, symbol
 from seecer.cpl.natives import NativeError, as_list, eql
@@ -44,6 +47,7 @@ class Method:
 
     specializers: tuple[tuple[str, Any] | None, ...]
     function: str
+    qualifier: str | None = None  # BEFORE, AFTER or AROUND (standard combination)
 
 
 @dataclass(eq=False)
@@ -55,7 +59,7 @@ class Generic:
     methods: list[Method] = field(default_factory=list)
     span: Span | None = None
     declared: bool = False  # a defgeneric was read
-    qualified: Form | None = None  # the first method qualifier seen (not supported)
+    qualified: Form | None = None  # the first non-standard method qualifier seen
 
 
 def sym(name: str, span: Span) -> Symbol:
@@ -248,9 +252,14 @@ def defmethod(ex: ExpansionContext, form: SList) -> list[Form]:
         qualifiers.append(rest.pop(0))
     if not rest:
         raise error("DEFMETHOD needs a lambda list", form)
+    qualifier = None
+    if len(qualifiers) == 1 and isinstance(qualifiers[0], Keyword):
+        if qualifiers[0].name in _STANDARD:
+            qualifier = qualifiers[0].name
+            qualifiers = []
     if qualifiers:
-        # :before/:after/:around, or the qualifiers of a method combination of
-        # another package (CRAM's `:heuristics 20`): the generic is not modelled
+        # the qualifiers of a method combination of another package (CRAM's
+        # `:heuristics 20`): the generic is not modelled
         required = sum(1 for _ in _required(_items(rest[0], "parameters")))
         generic = _generic(ex, name, required, form)
         generic.qualified = generic.qualified or qualifiers[0]
@@ -269,7 +278,11 @@ def defmethod(ex: ExpansionContext, form: SList) -> list[Form]:
             params.append((item.items[0], item.items[1]))
         else:
             params.append((item, None))
-    return [_method(ex, name, params, tail, *body, span=form.span)]
+    return [_method(ex, name, params, tail, *body, span=form.span, qualifier=qualifier)]
+
+
+#: the qualifiers of the standard method combination
+_STANDARD = ("BEFORE", "AFTER", "AROUND")
 
 
 def _required(ll: tuple[Form, ...]) -> list[Form]:
@@ -288,11 +301,12 @@ def _method(
     tail: list[Form],
     *body: Form,
     span: Span,
+    qualifier: str | None = None,
 ) -> Form:
     generic = _generic(ex, name, len(params), SList((), span))
     specs = tuple(_specializer(ex, s) for _, s in params)
     fname = f"{name}%METHOD{len(generic.methods) + 1}"
-    generic.methods.append(Method(specs, fname))
+    generic.methods.append(Method(specs, fname, qualifier))
     if any(isinstance(t, Symbol) and t.name == "&KEY" for t in tail):
         if not any(isinstance(t, Symbol) and t.name == "&ALLOW-OTHER-KEYS" for t in tail):
             aux = next(
@@ -337,35 +351,97 @@ def generic_functions(ex: ExpansionContext) -> list[Form]:
             # methods added to a generic of a file not read, one of them qualified:
             # which method runs depends on that file, so the generic stays unknown
             continue
-        sp = generic.span or Span("<generic>", 0, 0)
-        required = [sym(f"%ARG{i}", sp) for i in range(generic.required)]
-        more = sym("%MORE", sp)
-        args = lst(sym("LIST*", sp), *required, more, span=sp)
-        positions = [
-            i for i in range(generic.required) if any(m.specializers[i] for m in generic.methods)
-        ]
-        dispatch = lst(sym("LIST", sp), *(required[i] for i in positions), span=sp)
-        methods = lst(
-            sym("%METHODS", sp),
-            lst(sym("%GENERIC", sp), sym(generic.name, sp), span=sp),
-            dispatch,
-            span=sp,
-        )
-        call = lst(
-            sym("APPLY", sp),
-            lst(sym("CAR", sp), sym("%MS", sp), span=sp),
-            lst(sym("CDR", sp), sym("%MS", sp), span=sp),
-            sym("%AS", sp),
-            sym("%AS", sp),
-            span=sp,
-        )
-        bindings = lst(
-            lst(sym("%AS", sp), args, span=sp), lst(sym("%MS", sp), methods, span=sp), span=sp
-        )
-        body = lst(sym("LET*", sp), bindings, call, span=sp)
-        lambda_list = lst(*required, sym("&REST", sp), more, span=sp)
-        out.append(lst(sym("DEFUN", sp), sym(generic.name, sp), lambda_list, body, span=sp))
+        out.extend(_dispatchers(ex, generic))
     return out
+
+
+def _dispatchers(ex: ExpansionContext, generic: Generic) -> list[Form]:
+    """The generic's defun and, with qualified methods, its inner combination.
+
+    Without qualified methods: `(apply first-method next-methods args args)`.  With
+    them (the standard method combination): the `:around` methods, most specific
+    first, the last one's next method being the inner combination `G%COMBINED`,
+    which runs every `:before` method (most specific first), the primary methods
+    (`call-next-method` as usual) and every `:after` method (most specific last);
+    its value is the primary's.  A generic no file read declares whose primary
+    methods are all elsewhere calls `G%PRIMARY` (an external) for them."""
+    sp = generic.span or Span("<generic>", 0, 0)
+    name = generic.name
+    required = [sym(f"%ARG{i}", sp) for i in range(generic.required)]
+    more, as_, ms = sym("%MORE", sp), sym("%AS", sp), sym("%MS", sp)
+    args = lst(sym("LIST*", sp), *required, more, span=sp)
+    positions = [
+        i for i in range(generic.required) if any(m.specializers[i] for m in generic.methods)
+    ]
+
+    def methods(qualifier: str, args_of: Callable[[int], Form]) -> Form:
+        dispatch = lst(sym("LIST", sp), *(args_of(i) for i in positions), span=sp)
+        g = lst(sym("%GENERIC", sp), sym(name, sp), span=sp)
+        return lst(sym("%METHODS", sp), g, dispatch, Keyword(qualifier, sp), span=sp)
+
+    def apply_first(var: Form, args_var: Form) -> Form:
+        first = lst(sym("CAR", sp), var, span=sp)
+        return lst(
+            sym("APPLY", sp), first, lst(sym("CDR", sp), var, span=sp), args_var, args_var, span=sp
+        )
+
+    lambda_list = lst(*required, sym("&REST", sp), more, span=sp)
+    if all(m.qualifier is None for m in generic.methods):
+        bindings = lst(
+            lst(as_, args, span=sp),
+            lst(ms, methods("PRIMARY", lambda i: required[i]), span=sp),
+            span=sp,
+        )
+        body = lst(sym("LET*", sp), bindings, apply_first(ms, as_), span=sp)
+        return [lst(sym("DEFUN", sp), sym(name, sp), lambda_list, body, span=sp)]
+    combined = f"{name}%COMBINED"
+    inner_fn = lst(sym("FUNCTION", sp), sym(combined, sp), span=sp)
+    arounds = sym("%AR", sp)
+    with_inner = lst(sym("APPEND", sp), arounds, lst(sym("LIST", sp), inner_fn, span=sp), span=sp)
+    outer = lst(
+        sym("LET*", sp),
+        lst(
+            lst(as_, args, span=sp),
+            lst(arounds, methods("AROUND", lambda i: required[i]), span=sp),
+            lst(ms, with_inner, span=sp),
+            span=sp,
+        ),
+        apply_first(ms, as_),
+        span=sp,
+    )
+    nxt, cargs, m = sym("%NEXT", sp), sym("%CARGS", sp), sym("%M", sp)
+
+    def nth(i: int) -> Form:
+        return lst(sym("NTH", sp), Number(i, str(i), sp), cargs, span=sp)
+
+    def each(qualifier: str) -> Form:
+        call = lst(sym("APPLY", sp), m, sym("NIL", sp), cargs, cargs, span=sp)
+        return lst(sym("DOLIST", sp), lst(m, methods(qualifier, nth), span=sp), call, span=sp)
+
+    primaries = methods("PRIMARY", nth)
+    if not generic.declared and all(x.qualifier is not None for x in generic.methods):
+        primaries = lst(  # the primary methods are in files not read: an external
+            sym("LIST", sp),
+            lst(sym("FUNCTION", sp), Symbol(f"{name}%PRIMARY", None, sp), span=sp),
+            span=sp,
+        )
+    primary = lst(
+        sym("LET", sp), lst(lst(ms, primaries, span=sp), span=sp), apply_first(ms, cargs), span=sp
+    )
+    inner = lst(
+        sym("PROGN", sp),
+        each("BEFORE"),
+        lst(sym("PROG1", sp), primary, each("AFTER"), span=sp),
+        span=sp,
+    )
+    inner_ll = lst(nxt, cargs, sym("&REST", sp), sym("%PARAMS", sp), span=sp)
+    declare = lst(
+        sym("DECLARE", sp), lst(sym("IGNORE", sp), nxt, sym("%PARAMS", sp), span=sp), span=sp
+    )
+    return [
+        lst(sym("DEFUN", sp), sym(combined, sp), inner_ll, declare, inner, span=sp),
+        lst(sym("DEFUN", sp), sym(name, sp), lambda_list, outer, span=sp),
+    ]
 
 
 def _applicable(generic: Generic, args: tuple) -> list[Method]:
@@ -401,11 +477,16 @@ def _applicable(generic: Generic, args: tuple) -> list[Method]:
     return sorted((m for m in generic.methods if applies(m)), key=rank)
 
 
-def _methods(generic: Any, args: Any) -> Any:
+def _methods(generic: Any, args: Any, qualifier: Any = None) -> Any:
+    """The applicable methods of one qualifier (`:primary`: unqualified; an error when
+    there is none), in the order they run."""
     from seecer.cpl.interp import FunctionValue
 
-    found = _applicable(generic, as_list(args))
-    if not found:
+    which = None if qualifier is None or qualifier.name == "PRIMARY" else qualifier.name
+    found = [m for m in _applicable(generic, as_list(args)) if m.qualifier == which]
+    if which == "AFTER":
+        found.reverse()
+    if not found and which is None:
         shown = " ".join(lisp_text(a) for a in as_list(args))
         raise NativeError(f"no applicable method of {generic.name} for ({shown})")
     return tuple(FunctionValue(m.function) for m in found)
@@ -421,7 +502,7 @@ def _call_next(next_methods: Any, args: Any) -> Any:
     return next_methods
 
 
-register("%METHODS", _methods, 2, 2)
+register("%METHODS", _methods, 2, 3)
 register("%ALLOCATE-INSTANCE", _allocate, 1, 1, frozenset({0}))
 register("%NEXT-METHOD", _call_next, 2, 2, frozenset({0}))
 
