@@ -68,6 +68,12 @@ def pretty(e: c.Expr | c.Handler) -> str:
                 c.TryInOrder: "try-in-order",
             }[type(e)]
             return f"({name}" + "".join(" " + p(x) for x in e.children) + ")"
+        case c.Monitored(monitors=ms, body=b):
+            shown = [
+                f"({m.kind} {p(m.fluent)}" + (f" {p(m.body)})" if m.body is not None else ")")
+                for m in ms
+            ]
+            return "(monitored (" + " ".join(shown) + f") {p(b)})"
         case c.Handler(condition=t, var=v, body=b):
             return f"({t} ({v or ''}) {p(b)})"
         case c.WithFailureHandling(clauses=cs, body=b):
