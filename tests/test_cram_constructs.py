@@ -454,3 +454,36 @@ def test_with_slots_refuses_a_slot_variable_bound_again(tmp_path, capsys) -> Non
     code, out = check(tmp_path, capsys, text)
     assert code == 2
     assert "c.lisp:2:21: WITH-SLOTS: its variable X is bound again inside (not supported)" in out
+
+
+def test_an_unknown_external_macro_runs_its_code_arguments_once_and_says_so(
+    tmp_path, capsys
+) -> None:
+    text = (
+        "(defun main ()\n"
+        '  (common-fail:some-retry ?x 3 (:error-object-or-string "e" :warning-namespace (d))\n'
+        "    (exe:perform (desig:an action (type clean)))))\n"
+    )
+    code, out = check(tmp_path, capsys, text)
+    assert code == 0, out
+    assert (
+        "c.lisp:2:3: warning: COMMON-FAIL:SOME-RETRY is defined in no file read and is given"
+        ' (:ERROR-OBJECT-OR-STRING "e" :WARNING..., which is not a form: taken for an'
+        " external macro whose other arguments run once, in order"
+    ) in out
+    assert out.splitlines()[-1] == (
+        "supported: 1 of 1 functions expand, 0 errors, 1 warning, 2 externals"
+    )
+    # its perform is not dropped
+    plan = HELPERS + text.replace("(defun main ()\n", f"(defun main ()\n  {ALL_CLEAN}\n")
+    code, data = verify(tmp_path, capsys, plan)
+    assert (code, data["verdict"]) == (1, "unsafe")
+    assert {v["property"] for cx in data["counterexamples"] for v in cx["violations"]} == {
+        "NoCleanWhenClean"
+    }
+    # a known function given such a list is still an error
+    code, out = check(tmp_path, capsys, "(defun main () (list (:a 1)))\n")
+    assert code == 2 and "illegal function call (:A 1)" in out
+    # (without the macro the same plan is Safe: the unsafe clean is the macro's)
+    code, data = verify(tmp_path, capsys, HELPERS + f"(defun main () {ALL_CLEAN})\n", "safe")
+    assert (code, data["verdict"]) == (0, "safe")

@@ -12,7 +12,9 @@ A function called but defined nowhere in the files read and not a built-in is an
 value (`seecer.symex.externals`); an external variable is a global initialised to
 one.  Every external is listed once with its first location.  Names that look like
 macros (`with-...`, `do-...`, `def...`) are not taken for external functions: a macro
-can do anything with its body, so it is an "unsupported" error instead.
+can do anything with its body, so it is an "unsupported" error instead.  An external
+given a list that is no form (`(:key value)`) is taken for a macro whose other
+arguments run once, in order, with a warning.
 """
 
 from __future__ import annotations
@@ -28,6 +30,7 @@ from seecer.cpl.builtins import BUILTINS
 from seecer.cpl.errors import CplError
 from seecer.cpl.expand import Expander
 from seecer.cpl.forms import Form, SList, Symbol, head_name, show
+from seecer.cpl.lowering import datum
 from seecer.cpl.packages import DEFINERS, Resolved, resolve
 from seecer.cpl.reader import read_file
 from seecer.cpl.scope import Scope
@@ -172,6 +175,29 @@ class _LenientExpander(Expander):
         if name not in self.externals:
             self.externals[name] = External(name, "function", form.span, show(head))
 
+    def call(self, head: Symbol, args: Sequence[Form], scope: Scope, form: Form) -> c.Expr:
+        """A call of an external whose arguments include a list that is no form (`(:key
+        value ...)`): the operator must be a macro of an unread file.  That list is data;
+        the other arguments run once, in order, and a warning says so."""
+        name = head.name
+        known = name in self.functions or name in BUILTINS or name in SPECIALS
+        data = [a for a in args if _not_a_form(a)]
+        if known or not data or name in self.lang.macros:
+            return super().call(head, args, scope, form)
+        self.check_arity(head, len(args), form)  # an external, or an unknown-macro error
+        self.arity_warnings.append(
+            CplError(
+                f"{show(head)} is defined in no file read and is given {show(data[0], 40)},"
+                " which is not a form: taken for an external macro whose other arguments"
+                " run once, in order",
+                form.span,
+            )
+        )
+        exprs = tuple(
+            c.Const(datum(a), a.span) if _not_a_form(a) else self.expr(a, scope) for a in args
+        )
+        return c.Call(name, exprs, form.span)
+
     def unknown_function(self, name: Symbol, form: Form) -> None:
         if name.name not in self.externals:
             self.externals[name.name] = External(name.name, "function", form.span, show(name))
@@ -190,6 +216,17 @@ class _LenientExpander(Expander):
             for e in self.externals.values()
             if e.kind == "variable"
         ]
+
+
+def _not_a_form(form: Form) -> bool:
+    """A list that cannot be evaluated: its head is a keyword, number, string or a list
+    (other than a lambda expression)."""
+    if not isinstance(form, SList) or not form.items:
+        return False
+    head = form.items[0]
+    if isinstance(head, SList):
+        return head_name(head) != "LAMBDA"
+    return not isinstance(head, Symbol)
 
 
 def _external_toplevel(form: Form, forms: Sequence[Form], err: CplError) -> bool:
