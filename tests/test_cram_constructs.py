@@ -487,3 +487,26 @@ def test_an_unknown_external_macro_runs_its_code_arguments_once_and_says_so(
     # (without the macro the same plan is Safe: the unsafe clean is the macro's)
     code, data = verify(tmp_path, capsys, HELPERS + f"(defun main () {ALL_CLEAN})\n", "safe")
     assert (code, data["verdict"]) == (0, "safe")
+
+
+def test_fluent_operators_as_a_package_using_cpl_writes_them(tmp_path) -> None:
+    from seecer.cpl.interp import run
+    from seecer.cpl.load import load_plan_files
+
+    plan = tmp_path / "unq.lisp"
+    plan.write_text(
+        "(defpackage :tut (:use :cpl))\n(in-package :tut)\n"
+        "(defun main ()\n"
+        "  (let* ((f (make-fluent :value 2)) (g (fl-and (< f 3) (fl+ f 1)))\n"
+        "         (h (fl-not (fl-eql f 2))))\n"
+        "    (list (value g) (value h) (value (fl-pulsed f)) (value (fl-or nil (* f 2))))))\n",
+        encoding="utf-8",
+    )
+    loaded = load_plan_files([plan])
+    assert (loaded.errors, loaded.externals) == ([], [])
+
+    class NoWorld:
+        def perform(self, designator: dict) -> None:
+            raise AssertionError("no perform")
+
+    assert run(loaded.program, "MAIN", [], NoWorld()).result == (3, None, 2, 4)

@@ -631,7 +631,9 @@ def _fl_apply(fn: object, *args: object) -> FluentNet:
 
 
 def _fl_and(*values: object) -> object:
-    return all(truthy(v) for v in values) or None
+    if not values:
+        return True
+    return values[-1] if all(truthy(v) for v in values) else None
 
 
 def _fl_or(*values: object) -> object:
@@ -673,9 +675,15 @@ _NETS = {
     "FL<": "<",
     "FL>": ">",
     "FL=": "=",
+    "FL+": "+",
+    "FL-": "-",
+    "FL*": "*",
+    "FL/": "/",
     "FL-EQ": "EQ",
+    "FL-EQL": "EQL",
     "FL-MEMBER": "MEMBER",
     "PULSED": "IDENTITY",
+    "FL-PULSED": "IDENTITY",
 }
 
 
@@ -690,8 +698,8 @@ def _fluent_network(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
         args = nargs(form, 1, None)
         native = "%FLUENT-NET" if name == "FL-FUNCALL" else "%FL-APPLY"
         return c.Call(native, ex.exprs(args, scope), sp)
-    args = nargs(form, 1, 1 if name in ("FL-NOT", "PULSED") else None)
-    if name == "PULSED":
+    args = nargs(form, 1, 1 if name in ("FL-NOT", "PULSED", "FL-PULSED") else None)
+    if name in ("PULSED", "FL-PULSED"):
         args = args[:1]
     fn = c.FunctionRef(_NETS[name or ""], sp)
     return c.Call("%FLUENT-NET", (fn, *ex.exprs(args, scope)), sp)

@@ -240,10 +240,9 @@ class FluentNet:
         return "#<FLUENT-NET>"
 
 
-#: Operators CPL makes fluent-aware: given a fluent, they return a fluent network.
-FLUENT_OPERATORS = frozenset(
-    {"<", ">", "<=", ">=", "=", "/=", "+", "-", "*", "/", "EQ", "EQL", "EQUAL", "NOT", "MEMBER"}
-)
+#: Operators CPL makes fluent-aware (`cpl` shadows them): given a fluent, they return a
+#: fluent network.
+FLUENT_OPERATORS = frozenset({"<", ">", "=", "+", "-", "*", "/", "EQ", "EQL", "NOT"})
 
 
 def is_fluent(x: object) -> bool:
