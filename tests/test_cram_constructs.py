@@ -510,3 +510,14 @@ def test_fluent_operators_as_a_package_using_cpl_writes_them(tmp_path) -> None:
             raise AssertionError("no perform")
 
     assert run(loaded.program, "MAIN", [], NoWorld()).result == (3, None, 2, 4)
+
+
+def test_a_pursue_of_several_children_says_the_others_are_not_explored(tmp_path, capsys) -> None:
+    text = HELPERS + "(defun main () (cpl:pursue (go-left) (clean)) (cpl:pursue (go-right)))\n"
+    code, out = check(tmp_path, capsys, text)
+    assert code == 0, out
+    assert [line for line in out.splitlines() if "warning:" in line] == [
+        f"{tmp_path / 'c.lisp'}:8:16: warning: PURSUE with 2 children that are not whenever /"
+        " wait-for: seecer runs the first only (it finishes first when run sequentially);"
+        " what the others do is not explored"
+    ]

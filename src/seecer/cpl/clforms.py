@@ -18,7 +18,7 @@ from collections.abc import Callable
 from seecer.cpl import core as c
 from seecer.cpl import designators, lambdalist
 from seecer.cpl.context import ExpansionContext
-from seecer.cpl.errors import NotModelled
+from seecer.cpl.errors import CplError, NotModelled
 from seecer.cpl.forms import Form, Keyword, SList, String, Symbol, head_name, show
 from seecer.cpl.lispnatives import register
 from seecer.cpl.lowering import datum, error, let, nargs, slist, symbol
@@ -752,6 +752,19 @@ def _par(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
 
 @special("PURSUE")
 def _pursue(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
+    """`pursue`: its whenever / wait-for children watch the others; of those, only the
+    first runs (it finishes first when run sequentially), which a warning says when
+    there are several: the performs of the others are not explored."""
+    others = [f for f in form.items[1:] if head_name(f) not in ("WHENEVER", "WAIT-FOR")]
+    if len(others) > 1:
+        ex.arity_warnings.append(
+            CplError(
+                f"PURSUE with {len(others)} children that are not whenever / wait-for: seecer"
+                " runs the first only (it finishes first when run sequentially); what the"
+                " others do is not explored",
+                form.span,
+            )
+        )
     return monitored(ex, form, scope, lambda kids: c.Pursue(kids, form.span))
 
 
