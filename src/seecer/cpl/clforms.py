@@ -757,7 +757,7 @@ def _pursue(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     there are several: the performs of the others are not explored."""
     others = [f for f in form.items[1:] if head_name(f) not in ("WHENEVER", "WAIT-FOR")]
     if len(others) > 1:
-        ex.arity_warnings.append(
+        ex.lang.warnings.append(
             CplError(
                 f"PURSUE with {len(others)} children that are not whenever / wait-for: seecer"
                 " runs the first only (it finishes first when run sequentially); what the"

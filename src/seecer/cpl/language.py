@@ -27,6 +27,7 @@ from seecer.cpl import (  # noqa: F401
 )
 from seecer.cpl import core as c
 from seecer.cpl.context import ExpansionContext
+from seecer.cpl.errors import CplError
 from seecer.cpl.forms import Form, SList, Symbol, head_name
 from seecer.cpl.lispnatives import LispClass
 from seecer.cpl.lowering import error
@@ -44,6 +45,9 @@ class LangState:
     #: core variable of a local function -> its parameters (arity checks)
     local_params: dict[str, c.Params] = field(default_factory=dict)
     macro_depth: int = 0
+    #: forms seecer only partly explores (a pursue's other children): warnings the
+    #: loader reports with the files' problems
+    warnings: list[CplError] = field(default_factory=list)
 
     def head(self, ex: ExpansionContext, head: Symbol, form: SList, scope: Scope) -> c.Expr | None:
         """A call of a local function or a macro, expanded; None for anything else."""

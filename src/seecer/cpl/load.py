@@ -122,6 +122,7 @@ def load_plan_files(
     ignored_spans = {w.span for w in ignored}
     loaded.warnings.extend(ignored)
     loaded.warnings.extend(expander.arity_warnings)
+    loaded.warnings.extend(expander.lang.warnings)
     for index in sorted(set_aside):
         err = set_aside[index]
         name = defined[index]
