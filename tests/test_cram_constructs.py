@@ -521,3 +521,23 @@ def test_a_pursue_of_several_children_says_the_others_are_not_explored(tmp_path,
         " wait-for: seecer runs the first only (it finishes first when run sequentially);"
         " what the others do is not explored"
     ]
+
+
+def test_a_par_waits_for_its_wait_for_child_and_never_ends_with_a_whenever() -> None:
+    from test_cpl_lang import concrete, err
+
+    from seecer.cpl.errors import NotModelled
+
+    # a par runs its children in turn: the wait-for after the child that sets the fluent
+    text = """
+    (defun main ()
+      (let ((f (cpl:make-fluent :value nil)) (log nil))
+        (cpl:par (progn (push :a log) (setf (cpl:value f) t)) (cpl:wait-for f))
+        (push :b log)
+        (reverse log)))
+    """
+    assert concrete(text) == (Keyword("A"), Keyword("B"))
+    e = err("(defun main ()\n  (cpl:par (cpl:whenever (nil) 1) (list 1)))")
+    assert isinstance(e, NotModelled) and e.message == (
+        "PAR never returns: the run would wait here forever"
+    )

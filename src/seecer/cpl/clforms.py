@@ -725,22 +725,24 @@ def monitored(
     ex: ExpansionContext, form: SList, scope: Scope, plain: Callable[[tuple[c.Expr, ...]], c.Expr]
 ) -> c.Expr:
     """`pursue` / `par` (`plain` builds it from its other children) with its `whenever`
-    and `wait-for` children as monitors of the others."""
+    children, and a pursue's `wait-for` children, as monitors of the others (a par
+    waits for all its children: there a wait-for is one of them, run in its turn)."""
     children = form.items[1:]
     kinds = {head_name(f) for f in children}
-    if "WHENEVER" not in kinds and ("WAIT-FOR" not in kinds or kinds <= {"WAIT-FOR"}):
+    par = head_name(form) == "PAR"
+    if "WHENEVER" not in kinds and (par or "WAIT-FOR" not in kinds or kinds <= {"WAIT-FOR"}):
         return plain(ex.exprs(children, scope))  # no monitor, or nothing else to watch
     monitors: list[c.Monitor] = []
     others: list[c.Expr] = []
     for child in children:
-        m = _monitor(ex, child, scope)
+        m = None if par and head_name(child) == "WAIT-FOR" else _monitor(ex, child, scope)
         if m is not None:
             monitors.append(m)
         else:
             others.append(ex.expr(child, scope))
     sp = form.span
     body = plain(tuple(others)) if others else c.NIL
-    if head_name(form) == "PAR" or not others:  # a whenever never ends: nor does the par
+    if par or not others:  # a whenever never ends: nor does the par
         body = c.Seq((body, c.Call("%WAIT-FOREVER", (c.Const(head_name(form), sp),), sp)), sp)
     return c.Monitored(tuple(monitors), body, sp)
 
