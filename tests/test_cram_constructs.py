@@ -541,3 +541,43 @@ def test_a_par_waits_for_its_wait_for_child_and_never_ends_with_a_whenever() -> 
     assert isinstance(e, NotModelled) and e.message == (
         "PAR never returns: the run would wait here forever"
     )
+
+
+def test_a_designator_with_many_when_clauses_splices_each_where_true(tmp_path, capsys) -> None:
+    from test_cpl_lang import concrete
+
+    from seecer.cpl.values import DesignatorValue
+
+    whens = " ".join(f"(desig:when (oddp ?n{i}) (k{i} {i}))" for i in range(6))
+    text = f"""
+    (defun main (?n0 ?n1 ?n2 ?n3 ?n4 ?n5)
+      (desig:an action (type go) {whens} (last-one t)))
+    """
+    value = concrete(text, 1, 2, 3, 4, 5, 6)
+    assert isinstance(value, DesignatorValue)
+    assert value.props == (
+        ("TYPE", Keyword("GO")),
+        ("K0", 0),
+        ("K2", 2),
+        ("K4", 4),
+        ("LAST-ONE", True),
+    )
+    # symbolically: a test on a perform's result splits as with fewer clauses
+    clauses = " ".join(f"(desig:when ?d (side{i} left))" for i in range(5))
+    body = (
+        "(go-left) (let ((?d (exe:perform (desig:a motion (type detect)))))"
+        f" (exe:perform (desig:an action (type clean) {clauses})))"
+        " (go-right) (clean-if-dirty)"
+    )
+    code, data = verify(tmp_path, capsys, HELPERS + f"(defun main () {body})\n")
+    assert (code, data["verdict"]) == (1, "unsafe")  # it cleans a clean left room too
+    code, out = check(tmp_path, capsys, HELPERS + f"(defun main () {body})\n")
+    assert code == 0, out
+
+
+def test_with_projected_robot_runs_its_body(tmp_path, capsys) -> None:
+    text = HELPERS + f"(defun main () (urdf-proj:with-projected-robot {ALL_CLEAN} (clean)))\n"
+    code, out = check(tmp_path, capsys, text)
+    assert code == 0, out
+    code, data = verify(tmp_path, capsys, text)
+    assert (code, data["verdict"]) == (1, "unsafe")  # its last clean cleans a clean room

@@ -537,6 +537,7 @@ def _with_output_to_string(ex: ExpansionContext, form: SList, scope: Scope) -> c
 
 @special(
     "WITH-SIMULATED-ROBOT",
+    "WITH-PROJECTED-ROBOT",
     "WITH-REAL-ROBOT",
     "WITH-PROJECTION-ENVIRONMENT",
     "WITH-PROCESS-MODULES-RUNNING",

@@ -12,8 +12,9 @@ values there, e.g. `(pose (make-identity-pose))`), unless it calls a global func
 with a number of arguments it does not take.
 
 `when` clauses become one `core.Designator` per combination of their tests (so a
-symbolic test merges or splits as any branch); `?variable` properties are spliced in
-at run time by `%DESIG-SPLICE`.
+symbolic test merges or splits as any branch); past `MAX_WHEN` of them (CRAM's
+atomic actions have 11), each is spliced in where its test is true instead.
+`?variable` properties are spliced in at run time by `%DESIG-SPLICE`.
 """
 
 from __future__ import annotations
@@ -32,7 +33,7 @@ from seecer.cpl.specials import SPECIALS, special
 from seecer.cpl.values import DesignatorValue, lisp_text
 
 QUANTIFIERS = ("A", "AN", "ALL", "THE")
-MAX_WHEN = 4  # when clauses in one designator (2^n variants)
+MAX_WHEN = 4  # when clauses in one designator written as 2^n variants
 
 
 def is_designator_form(form: Form) -> bool:
@@ -68,9 +69,16 @@ def designator(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
             entries.append(("when", (len(whens) - 1, _property(ex, prop.items[2], scope))))
             continue
         entries.append(("prop", _property(ex, prop, scope)))
-    if len(whens) > MAX_WHEN:
-        raise error(f"more than {MAX_WHEN} WHEN clauses in one designator", form)
     sp = form.span
+    if len(whens) > MAX_WHEN:
+        # too many combinations: each clause is spliced in where its test is true
+        for n, (what, item) in enumerate(entries):
+            if what == "when":
+                i, (key, val) = item
+                pair = c.Call("LIST", (c.Const(Keyword(key), sp), val), sp)
+                one = c.Call("LIST", (pair,), sp)
+                entries[n] = ("splice", len(splices))
+                splices.append(c.If(c.VarRef(whens[i][0], sp), one, c.NIL, sp))
 
     def variant(present: tuple[bool, ...]) -> c.Expr:
         props: list[tuple[str, c.Expr]] = []
@@ -91,6 +99,8 @@ def designator(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
 
     if not whens:
         return variant(())
+    if len(whens) > MAX_WHEN:
+        return c.Let(tuple(whens), variant(()), sp)
     tree = _choose(whens, [], variant, sp)
     return c.Let(tuple(whens), tree, sp)
 
