@@ -581,3 +581,15 @@ def test_with_projected_robot_runs_its_body(tmp_path, capsys) -> None:
     assert code == 0, out
     code, data = verify(tmp_path, capsys, text)
     assert (code, data["verdict"]) == (1, "unsafe")  # its last clean cleans a clean room
+
+
+def test_a_fact_group_inside_a_function_is_a_declaration(tmp_path, capsys) -> None:
+    text = (
+        "(defun setup ()\n  (prolog:def-fact-group meta (costmap:size)\n"
+        "    (prolog:<- (costmap:size 12 12)))\n  (prolog:prolog '(costmap:size ?w ?h)))\n"
+    )
+    code, out = check(tmp_path, capsys, text)
+    assert code == 0, out
+    assert out.splitlines()[-1] == (
+        "supported: 1 of 1 functions expand, 0 errors, 0 warnings, 1 external"
+    )

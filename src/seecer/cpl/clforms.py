@@ -555,6 +555,14 @@ def _wrapper(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
 _SETUP_ARGUMENT = ("WITH-PROJECTION-ENVIRONMENT", "WITH-PROCESS-MODULES-RUNNING")
 
 
+@special("DEF-FACT-GROUP")
+def _def_fact_group(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
+    """A prolog fact group inside a function (CRAM's setup code): read as a declaration,
+    as at top level; the prolog queries that could see it are externals."""
+    nargs(form, 1, None)
+    return c.NIL
+
+
 @special("NAMED-TOP-LEVEL")
 def _named_top_level(ex: ExpansionContext, form: SList, scope: Scope) -> c.Expr:
     args = nargs(form, 1, None)
