@@ -593,3 +593,26 @@ def test_a_fact_group_inside_a_function_is_a_declaration(tmp_path, capsys) -> No
     assert out.splitlines()[-1] == (
         "supported: 1 of 1 functions expand, 0 errors, 0 warnings, 1 external"
     )
+
+
+LET_OVER_GLOBALS = """
+(let ((y -0.5) (names '(a b)))
+  (defparameter *poses* `((0 ,y) (1 ,(+ y 0.75))) "shelf poses")
+  (defvar *names* (reverse names)))
+(defun main () (format t "~a ~a~%" *poses* *names*))
+"""
+
+
+def test_a_top_level_let_around_globals_prints_as_in_sbcl(tmp_path, capsys) -> None:
+    import shutil
+
+    import pytest
+
+    if shutil.which("sbcl") is None:
+        pytest.skip("sbcl is not installed (apt-get install sbcl)")
+    from test_sbcl_oracle import same
+
+    same(LET_OVER_GLOBALS, tmp_path)
+    # a binding that is not a literal stays a located error (it would run once per global)
+    code, out = check(tmp_path, capsys, "(let ((y (btr:f))) (defparameter *p* y))\n")
+    assert code == 2 and "c.lisp:1:1: unsupported top-level form (LET ((Y (BTR:F)))" in out

@@ -111,5 +111,34 @@ def _toplevel(ex: ExpansionContext, form: Form, out: list[Form]) -> None:
         # (defun (setf name) (value args...) body)
         renamed = Symbol(clos.function_name(form.items[1]), None, form.items[1].span)
         out.append(SList((form.items[0], renamed, *form.items[2:]), form.span))
+    elif name in ("LET", "LET*") and _let_over_globals(form):
+        # (let ((y -0.38)) (defparameter *poses* `((0 ,y)))): each global's value is
+        # computed in the let (its bindings are literals: evaluating them again is the same)
+        for item in form.items[2:]:
+            assert isinstance(item, SList)
+            init = SList((form.items[0], form.items[1], *item.items[2:3]), item.span)
+            out.append(SList((*item.items[:2], init, *item.items[3:]), item.span))
     elif name not in IGNORED:
         out.append(form)
+
+
+_GLOBAL_DEFINERS = ("DEFPARAMETER", "DEFVAR", "DEFCONSTANT")
+
+
+def _literal(form: Form) -> bool:
+    if isinstance(form, SList):
+        return head_name(form) == "QUOTE"
+    return not isinstance(form, Symbol) or form.name in ("T", "NIL")
+
+
+def _let_over_globals(form: SList) -> bool:
+    """A top-level let of literal bindings around global definitions (with values) only."""
+    if len(form.items) < 3 or not isinstance(form.items[1], SList):
+        return False
+    for b in form.items[1].items:
+        if isinstance(b, SList) and (len(b.items) > 2 or not all(map(_literal, b.items[1:]))):
+            return False
+    return all(
+        head_name(item) in _GLOBAL_DEFINERS and isinstance(item, SList) and len(item.items) >= 3
+        for item in form.items[2:]
+    )
