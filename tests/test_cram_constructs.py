@@ -616,3 +616,44 @@ def test_a_top_level_let_around_globals_prints_as_in_sbcl(tmp_path, capsys) -> N
     # a binding that is not a literal stays a located error (it would run once per global)
     code, out = check(tmp_path, capsys, "(let ((y (btr:f))) (defparameter *p* y))\n")
     assert code == 2 and "c.lisp:1:1: unsupported top-level form (LET ((Y (BTR:F)))" in out
+
+
+def test_a_plan_resting_on_an_assumed_external_macro_is_never_safe(tmp_path, capsys) -> None:
+    """An external taken for a macro runs its code arguments once here; the real macro
+    may run them another number of times, so a run through it proves nothing Safe:
+    the verdict is Unknown with the assumption as its reason (Unsafe stays Unsafe)."""
+    text = (
+        HELPERS
+        + "(defun main ()\n"
+        + f"  {ALL_CLEAN}\n"
+        + '  (common-fail:some-retry ?x 3 (:error-object-or-string "e")\n'
+        + "    (go-left)))\n"
+    )
+    code, data = verify(tmp_path, capsys, text)
+    assert (code, data["verdict"]) == (3, "unknown")
+    assert any(
+        "COMMON-FAIL:SOME-RETRY was taken for a macro of an unread file whose other"
+        " arguments run once, in order (they may run another number of times)" in r
+        for r in data["reasons"]
+    ), data["reasons"]
+    # a plan that never calls it stays Safe
+    text = HELPERS + "(defun other () (common-fail:some-retry ?x 3 (:e 1) (go-left)))\n"
+    code, data = verify(tmp_path, capsys, text + f"(defun main () {ALL_CLEAN})\n", "never")
+    assert (code, data["verdict"]) == (0, "safe")
+
+
+def test_a_pursue_whose_other_children_are_not_explored_is_never_safe(tmp_path, capsys) -> None:
+    """Only a pursue's first child runs; what the others would do is unseen, so a run
+    through one with several children cannot give Safe (a single child can)."""
+    code, data = verify(
+        tmp_path, capsys, HELPERS + f"(defun main () (cpl:pursue (progn {ALL_CLEAN}) (clean)))\n"
+    )
+    assert (code, data["verdict"]) == (3, "unknown")
+    assert any(
+        "a pursue of 2 children ran its first only; what the others do is not explored" in r
+        for r in data["reasons"]
+    ), data["reasons"]
+    code, data = verify(
+        tmp_path, capsys, HELPERS + f"(defun main () (cpl:pursue (progn {ALL_CLEAN})))\n", "one"
+    )
+    assert (code, data["verdict"]) == (0, "safe")

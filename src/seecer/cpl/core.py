@@ -406,6 +406,10 @@ class Program:
     #: functions and globals used but defined nowhere in the files read (see
     #: `seecer.cpl.load`): canonical name -> the name as the plan writes it
     externals: Mapping[str, str] = field(default_factory=dict)
+    #: externals taken for macros of unread files, whose code arguments were assumed
+    #: to run once: canonical name -> the assumption, located (a run that calls one
+    #: cannot prove a plan Safe)
+    assumed_macros: Mapping[str, str] = field(default_factory=dict)
 
     def function(self, name: str) -> FunctionDef:
         """The function called `name` (case-insensitive)."""

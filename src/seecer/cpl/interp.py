@@ -182,7 +182,7 @@ class Interpreter:
             c.Monitored: self._monitored,
             c.Par: self._par,
             c.SeqPlan: lambda e, env: self._seq(e.children, env),
-            c.Pursue: lambda e, env: self.eval(e.children[0], env) if e.children else None,
+            c.Pursue: self._pursue,
             c.TryInOrder: self._try_in_order,
             c.WithFailureHandling: self._wfh,
             c.Retry: self._retry,
@@ -439,6 +439,19 @@ class Interpreter:
                         self.eval(monitor.body, watch.env)
         finally:
             self._monitors = watches
+
+    def _pursue(self, e: c.Pursue, env: Env) -> Any:
+        """The first child runs (it finishes first when run sequentially); with
+        several, what the others do is not explored: the world is told, so no
+        verdict of Safe rests on it."""
+        if len(e.children) > 1:
+            note = getattr(self.world, "assumed", None)
+            if note is not None:
+                note(
+                    f"{e.span}: a pursue of {len(e.children)} children ran its first only;"
+                    " what the others do is not explored"
+                )
+        return self.eval(e.children[0], env) if e.children else None
 
     def _par(self, e: c.Par, env: Env) -> Any:
         start = end = self.clock

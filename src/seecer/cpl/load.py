@@ -116,6 +116,7 @@ def load_plan_files(
         globals=program.globals + tuple(expander.external_globals()),
         externals={n: n.lower() for n in failed_names}
         | {e.name: e.shown.lower() for e in externals},
+        assumed_macros=dict(expander.assumed_macros),
     )
     loaded = Loaded(program, resolved, externals=externals, entry=entry_name, failed=failed_names)
     reach = reachable(program, entry_name) if entry_name is not None else None
@@ -159,6 +160,8 @@ class _LenientExpander(Expander):
     def __init__(self, forms: Sequence[Form]) -> None:
         super().__init__(forms)
         self.externals: dict[str, External] = {}
+        # externals taken for macros of unread files (see `call`): name -> why
+        self.assumed_macros: dict[str, str] = {}
         self.defer_arity = True
 
     def check_arity(self, head: Symbol, n: int, form: Form) -> None:
@@ -186,6 +189,11 @@ class _LenientExpander(Expander):
         if known or not data or name in self.lang.macros:
             return super().call(head, args, scope, form)
         self.check_arity(head, len(args), form)  # an external, or an unknown-macro error
+        self.assumed_macros.setdefault(
+            name,
+            f"{form.span}: {show(head)} was taken for a macro of an unread file whose other"
+            " arguments run once, in order (they may run another number of times)",
+        )
         self.arity_warnings.append(
             CplError(
                 f"{show(head)} is defined in no file read and is given {show(data[0], 40)},"

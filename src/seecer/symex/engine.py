@@ -420,6 +420,10 @@ class SymbolicInterpreter(Interpreter):
 
     def _external(self, name: str, args: list[Any], span: Span | None) -> Any:
         """A call of an external: the binding's override, else an opaque value."""
+        assumed = self.program.assumed_macros.get(name)
+        note = getattr(self.sym_world, "assumed", None)
+        if assumed is not None and note is not None:
+            note(assumed)
         find = getattr(self.sym_world, "external_spec", None)
         spec = find(name) if find is not None else None
         if spec is None:

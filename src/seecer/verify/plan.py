@@ -344,6 +344,9 @@ class PlanVerifier:
         except StepLimit as exc:
             steps = (f"after {self.options.max_steps} evaluation steps", "--max-steps")
             return PathEnd.CUT, exc.cut or steps
+        finally:
+            self.reasons.extend(r for r in self.world.noted if r not in self.reasons)
+            self.world.noted.clear()
         return PathEnd.DONE, aborted or trace
 
     # ------------------------------------------------------------ the verdict

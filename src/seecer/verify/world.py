@@ -49,6 +49,7 @@ class PlanWorld:
         self.external_specs: dict = {}  # canonical external name -> ExternalSpec
         self._perform_checks: dict[tuple, bool] = {}
         self.path: PathState | None = None
+        self.noted: list[str] = []  # assumptions a run rested on (taken by the verifier)
 
     def start(self, path: PathState) -> None:
         self.path = path
@@ -209,6 +210,12 @@ class PlanWorld:
             self.store.inconsistent(step, built[lost[0]])
 
     # ------------------------------------------------------------ functions, externals
+
+    def assumed(self, text: str) -> None:
+        """The run rests on an assumption about code seecer cannot see (an external
+        taken for a macro): no Safe verdict may rest on it."""
+        if text not in self.noted:
+            self.noted.append(text)
 
     def external_spec(self, name: str) -> Any:
         return self.external_specs.get(name)
