@@ -294,8 +294,9 @@ def test_no_import_cycles_between_modules() -> None:
 #: `dec.check` <-> `dec.domain` was one (the domain builder now lives in check.py), and
 #: `dec.budget` <-> `dec.ground` (quantifier shapes now live in dec/shapes.py).
 LAZY_CYCLES = [
-    # interp runs the natives and multiple values; they call back into interp
-    ["seecer.cpl.interp", "seecer.cpl.lispnatives", "seecer.cpl.mvalues"],
+    # interp runs the natives and multiple values; they (and the run-time objects:
+    # closures are functions, format directives print) call back into interp
+    ["seecer.cpl.interp", "seecer.cpl.lispnatives", "seecer.cpl.lispobjects", "seecer.cpl.mvalues"],
 ]
 
 

@@ -29,7 +29,8 @@ from typing import Any
 from seecer.cpl import core as c
 from seecer.cpl.context import ExpansionContext
 from seecer.cpl.forms import Form, Keyword, Number, SList, String, Symbol, show
-from seecer.cpl.lispnatives import Instance, LispClass, class_precedence, register
+from seecer.cpl.lispnatives import register
+from seecer.cpl.lispobjects import Instance, LispClass, class_precedence
 from seecer.cpl.lowering import datum, error, nargs, slist, symbol
 from seecer.cpl.natives import NativeError, as_list, eql
 from seecer.cpl.scope import Scope

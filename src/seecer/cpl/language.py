@@ -29,7 +29,7 @@ from seecer.cpl import core as c
 from seecer.cpl.context import ExpansionContext
 from seecer.cpl.errors import CplError
 from seecer.cpl.forms import Form, SList, Symbol, head_name
-from seecer.cpl.lispnatives import LispClass
+from seecer.cpl.lispobjects import LispClass
 from seecer.cpl.lowering import error
 from seecer.cpl.scope import Scope
 from seecer.cpl.toplevel import DEFUNS, IGNORED

@@ -20,121 +20,50 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Any
 
 from seecer.cpl.builtins import BUILTINS
 from seecer.cpl.forms import Keyword, Symbol
+from seecer.cpl.lispobjects import (
+    HashTable,
+    LispVector,
+    aref,
+    as_int,
+    as_number,
+    as_sequence,
+    as_string,
+    as_table,
+    clrhash,
+    condition_message,
+    copy_instance,
+    equalp,
+    error_object,
+    exact,
+    gethash_values,
+    hash_entries,
+    is_function,
+    is_number,
+    make_array,
+    make_condition,
+    make_hash_table,
+    make_string_stream,
+    puthash,
+    remhash,
+    set_aref,
+    set_slot_value,
+    slot_boundp,
+    slot_value,
+    stream_contents,
+    stream_write,
+    string_stream_p,
+    struct_ref,
+    typep,
+)
 from seecer.cpl.natives import NATIVES, NativeError, as_list, eql, lisp_list, truth, truthy
 from seecer.cpl.values import (
-    CONDITION_PARENTS,
-    DesignatorValue,
-    Failure,
-    Pose,
-    Quaternion,
-    Vec3,
-    condition_isa,
     lisp_text,
 )
-
-# ---------------------------------------------------------------- run-time data
-
-
-@dataclass(eq=False)
-class LispClass:
-    """A class of `defclass` / `defstruct`: its precedence list (itself first) and slots.
-
-    `slots` maps a slot name to (initarg keyword or None, initform thunk or None)."""
-
-    name: str
-    precedence: tuple[str, ...]
-    slots: dict[str, tuple[str | None, Any]] = field(default_factory=dict)
-    struct: bool = False
-
-
-@dataclass(eq=False)
-class Instance:
-    """An object of a `LispClass`: mutable slots (unbound slots are absent)."""
-
-    cls: LispClass
-    slots: dict[str, Any]
-
-    def __repr__(self) -> str:
-        return f"#<{self.cls.name}>"
-
-
-class HashTable:
-    """`make-hash-table`: keys compared with EQUAL (also for EQL tables)."""
-
-    def __init__(self) -> None:
-        self.items: dict[Any, tuple[Any, Any]] = {}
-
-    def __repr__(self) -> str:
-        return f"#<HASH-TABLE :COUNT {len(self.items)}>"
-
-
-class LispVector:
-    """`make-array` / `vector`: a mutable one-dimensional array."""
-
-    def __init__(self, items: list[Any]) -> None:
-        self.items = items
-
-    def __repr__(self) -> str:
-        return "#(" + " ".join(lisp_text(v) for v in self.items) + ")"
-
-
-class StringStream:
-    """The stream of `with-output-to-string`."""
-
-    def __init__(self) -> None:
-        self.parts: list[str] = []
-
-
-def _key(value: Any) -> Any:
-    """A hash key with EQUAL semantics (T is not 1)."""
-    if value is True:
-        return ("#T",)
-    if isinstance(value, int | Fraction):
-        return ("#N", value)
-    if isinstance(value, tuple):
-        return tuple(_key(v) for v in value)
-    try:
-        hash(value)
-    except TypeError as exc:
-        raise NativeError(f"cannot use {lisp_text(value)} as a hash key") from exc
-    return value
-
-
-def _num(value: Any) -> int | Fraction:
-    if isinstance(value, bool) or not isinstance(value, int | Fraction):
-        raise NativeError(f"not a number: {lisp_text(value)}")
-    return value
-
-
-def _int(value: Any) -> int:
-    if isinstance(value, bool) or not isinstance(value, int):
-        raise NativeError(f"not an integer: {lisp_text(value)}")
-    return value
-
-
-def _exact(x: float) -> Fraction | int:
-    """A float result as the exact value seecer uses for decimals."""
-    f = Fraction(repr(x))
-    return f.numerator if f.denominator == 1 else f
-
-
-def _string(value: Any) -> str:
-    if isinstance(value, str):
-        return value
-    if isinstance(value, Keyword | Symbol):
-        return value.name
-    if value is None:
-        return "NIL"
-    if value is True:
-        return "T"
-    raise NativeError(f"not a string designator: {lisp_text(value)}")
-
 
 # ---------------------------------------------------------------- lambda-list helpers
 
@@ -193,7 +122,7 @@ def _dlist(fname: Any, value: Any) -> Any:
 
 
 def _nthcdr(n: Any, lst: Any) -> Any:
-    return lisp_list(as_list(lst)[_int(n) :])
+    return lisp_list(as_list(lst)[as_int(n) :])
 
 
 def _list_star(*xs: Any) -> Any:
@@ -225,24 +154,16 @@ def _putf(plist: Any, key: Any, value: Any) -> Any:
 
 def _set_nth(n: Any, lst: Any, value: Any) -> Any:
     items = list(as_list(lst))
-    i = _int(n)
+    i = as_int(n)
     if not 0 <= i < len(items):
         raise NativeError(f"(SETF NTH): index {i} outside a list of {len(items)}")
     items[i] = value
     return lisp_list(items)
 
 
-def _sequence(seq: Any) -> tuple | str:
-    if isinstance(seq, str):
-        return seq
-    if isinstance(seq, LispVector):
-        return tuple(seq.items)
-    return as_list(seq)
-
-
 def _subseq(seq: Any, start: Any, end: Any = None) -> Any:
-    items = _sequence(seq)
-    s, e = _int(start), len(items) if end is None else _int(end)
+    items = as_sequence(seq)
+    s, e = as_int(start), len(items) if end is None else as_int(end)
     if not 0 <= s <= e <= len(items):
         raise NativeError(f"SUBSEQ: bounds {s} {e} outside a sequence of {len(items)}")
     part = items[s:e]
@@ -250,8 +171,8 @@ def _subseq(seq: Any, start: Any, end: Any = None) -> Any:
 
 
 def _elt(seq: Any, i: Any) -> Any:
-    items = _sequence(seq)
-    index = _int(i)
+    items = as_sequence(seq)
+    index = as_int(i)
     if not 0 <= index < len(items):
         raise NativeError(f"ELT: index {index} outside a sequence of {len(items)}")
     return items[index]
@@ -287,14 +208,14 @@ def _set_op(op: str) -> Callable[[Any, Any], Any]:
 
 
 def _position(x: Any, seq: Any) -> Any:
-    for i, item in enumerate(_sequence(seq)):
+    for i, item in enumerate(as_sequence(seq)):
         if eql(x, item):
             return i
     return None
 
 
 def _find(x: Any, seq: Any) -> Any:
-    for item in _sequence(seq):
+    for item in as_sequence(seq):
         if eql(x, item):
             return item
     return None
@@ -303,18 +224,18 @@ def _find(x: Any, seq: Any) -> Any:
 def _make_list(n: Any, key: Any = None, value: Any = None) -> Any:
     if key is not None and key != Keyword("INITIAL-ELEMENT"):
         raise NativeError("MAKE-LIST takes :INITIAL-ELEMENT")
-    return lisp_list([value] * _int(n))
+    return lisp_list([value] * as_int(n))
 
 
 def _last(lst: Any, n: Any = 1) -> Any:
     items = as_list(lst)
-    k = _int(n)
+    k = as_int(n)
     return lisp_list(items[len(items) - k :] if k else ())
 
 
 def _butlast(lst: Any, n: Any = 1) -> Any:
     items = as_list(lst)
-    return lisp_list(items[: max(0, len(items) - _int(n))])
+    return lisp_list(items[: max(0, len(items) - as_int(n))])
 
 
 # ---------------------------------------------------------------- numbers
@@ -322,7 +243,7 @@ def _butlast(lst: Any, n: Any = 1) -> Any:
 
 def _division(kind: str) -> Callable[..., tuple]:
     def divide(a: Any, b: Any = 1) -> tuple:
-        x, y = Fraction(_num(a)), Fraction(_num(b))
+        x, y = Fraction(as_number(a)), Fraction(as_number(b))
         if y == 0:
             raise NativeError("division by zero")
         q = x / y
@@ -341,28 +262,28 @@ def _division(kind: str) -> Callable[..., tuple]:
 
 
 def _expt(base: Any, power: Any) -> Any:
-    b, p = _num(base), _num(power)
+    b, p = as_number(base), as_number(power)
     if isinstance(p, int):
         if b == 0 and p < 0:
             raise NativeError("division by zero")
         out = Fraction(b) ** p
         return out.numerator if out.denominator == 1 else out
-    return _exact(float(b) ** float(p))
+    return exact(float(b) ** float(p))
 
 
 def _sqrt(x: Any) -> Any:
-    v = _num(x)
+    v = as_number(x)
     if v < 0:
         raise NativeError("SQRT of a negative number is complex (not supported)")
     if isinstance(v, int):
         r = math.isqrt(v)
         if r * r == v:
             return r
-    return _exact(math.sqrt(v))
+    return exact(math.sqrt(v))
 
 
 def _float_fn(fn: Callable[..., float]) -> Callable[..., Any]:
-    return lambda *xs: _exact(fn(*(float(_num(x)) for x in xs)))
+    return lambda *xs: exact(fn(*(float(as_number(x)) for x in xs)))
 
 
 def _rem(a: Any, b: Any) -> Any:
@@ -377,20 +298,20 @@ def _concatenate(result_type: Any, *parts: Any) -> Any:
     if name == "STRING":
         return "".join(_string_part(p) for p in parts)
     if name == "LIST":
-        return lisp_list(x for p in parts for x in _sequence(p))
+        return lisp_list(x for p in parts for x in as_sequence(p))
     raise NativeError(f"CONCATENATE into {lisp_text(result_type)} is not supported")
 
 
 def _coerce(value: Any, result_type: Any) -> Any:
     name = result_type.name if isinstance(result_type, Symbol | Keyword) else None
     if name == "LIST":
-        return lisp_list(_sequence(value))
+        return lisp_list(as_sequence(value))
     if name in ("VECTOR", "SIMPLE-VECTOR", "ARRAY"):
-        return LispVector(list(_sequence(value)))
+        return LispVector(list(as_sequence(value)))
     if name == "STRING" and isinstance(value, str):
         return value
     if name in ("FLOAT", "SINGLE-FLOAT", "DOUBLE-FLOAT", "NUMBER", "REAL"):
-        return _num(value)
+        return as_number(value)
     raise NativeError(f"COERCE to {lisp_text(result_type)} is not supported")
 
 
@@ -412,7 +333,7 @@ def _search(needle: Any, haystack: Any) -> Any:
     if isinstance(needle, str) and isinstance(haystack, str):
         i = haystack.find(needle)
         return None if i < 0 else i
-    small, big = _sequence(needle), _sequence(haystack)
+    small, big = as_sequence(needle), as_sequence(haystack)
     for i in range(len(big) - len(small) + 1):
         if all(eql(a, b) for a, b in zip(small, big[i : i + len(small)], strict=True)):
             return i
@@ -421,7 +342,7 @@ def _search(needle: Any, haystack: Any) -> Any:
 
 def _parse_integer(text: Any) -> Any:
     try:
-        return int(_string(text).strip())
+        return int(as_string(text).strip())
     except ValueError as exc:
         raise NativeError(f"PARSE-INTEGER: {lisp_text(text)} is not an integer") from exc
 
@@ -431,324 +352,25 @@ _GENSYM = [0]
 
 def _gensym(prefix: Any = "G") -> Symbol:
     _GENSYM[0] += 1
-    return Symbol(f"#:{_string(prefix)}{_GENSYM[0]}")
+    return Symbol(f"#:{as_string(prefix)}{_GENSYM[0]}")
 
 
 def _intern(name: Any, package: Any = None) -> Any:
-    text = _string(name)
-    if isinstance(package, Keyword | Symbol | str) and _string(package) == "KEYWORD":
+    text = as_string(name)
+    if isinstance(package, Keyword | Symbol | str) and as_string(package) == "KEYWORD":
         return Keyword(text)
     return Symbol(text)
 
 
 def _string_compare(test: Callable[[str, str], bool], fold: bool = False) -> Callable[..., Any]:
     def compare(a: Any, b: Any) -> Any:
-        x, y = _string(a), _string(b)
+        x, y = as_string(a), as_string(b)
         if fold:
             x, y = x.lower(), y.lower()
         return truth(test(x, y))
 
     return compare
 
-
-def _equalp(a: Any, b: Any) -> bool:
-    if isinstance(a, str) and isinstance(b, str):
-        return a.lower() == b.lower()
-    if isinstance(a, tuple) and isinstance(b, tuple):
-        return len(a) == len(b) and all(_equalp(x, y) for x, y in zip(a, b, strict=True))
-    if _is_number(a) and _is_number(b):
-        return a == b
-    return eql(a, b)
-
-
-# ---------------------------------------------------------------- hash tables, vectors
-
-
-def _make_hash_table(*options: Any) -> HashTable:
-    return HashTable()
-
-
-def _table(t: Any) -> HashTable:
-    if not isinstance(t, HashTable):
-        raise NativeError(f"not a hash table: {lisp_text(t)}")
-    return t
-
-
-def _gethash_values(key: Any, table: Any, default: Any = None) -> tuple:
-    entry = _table(table).items.get(_key(key))
-    return (default, None) if entry is None else (entry[1], True)
-
-
-def _puthash(key: Any, table: Any, value: Any) -> Any:
-    _table(table).items[_key(key)] = (key, value)
-    return value
-
-
-def _remhash(key: Any, table: Any) -> Any:
-    return truth(_table(table).items.pop(_key(key), None) is not None)
-
-
-def _clrhash(table: Any) -> Any:
-    _table(table).items.clear()
-    return table
-
-
-def _hash_entries(table: Any) -> Any:
-    return lisp_list((k, v) for k, v in _table(table).items.values())
-
-
-def _vector(v: Any) -> LispVector:
-    if not isinstance(v, LispVector):
-        raise NativeError(f"not an array: {lisp_text(v)}")
-    return v
-
-
-def _make_array(size: Any, *options: Any) -> LispVector:
-    n = _int(size[0] if isinstance(size, tuple) and len(size) == 1 else size)
-    opts = dict(zip(options[::2], options[1::2], strict=False))
-    if Keyword("INITIAL-CONTENTS") in opts:
-        items = list(_sequence(opts[Keyword("INITIAL-CONTENTS")]))
-        if len(items) != n:
-            raise NativeError("MAKE-ARRAY: :INITIAL-CONTENTS has the wrong length")
-        return LispVector(items)
-    return LispVector([opts.get(Keyword("INITIAL-ELEMENT"))] * n)
-
-
-def _aref(v: Any, i: Any) -> Any:
-    items = _vector(v).items
-    index = _int(i)
-    if not 0 <= index < len(items):
-        raise NativeError(f"AREF: index {index} outside an array of {len(items)}")
-    return items[index]
-
-
-def _set_aref(v: Any, i: Any, value: Any) -> Any:
-    _aref(v, i)
-    _vector(v).items[_int(i)] = value
-    return value
-
-
-# ---------------------------------------------------------------- instances
-
-
-def _instance(obj: Any) -> Instance:
-    if not isinstance(obj, Instance):
-        raise NativeError(f"not an object of a class: {lisp_text(obj)}")
-    return obj
-
-
-def _slot_name(slot: Any) -> str:
-    if not isinstance(slot, Symbol):
-        raise NativeError(f"slot name must be a symbol: {lisp_text(slot)}")
-    return slot.name
-
-
-def _slot_value(obj: Any, slot: Any) -> Any:
-    inst, name = _instance(obj), _slot_name(slot)
-    if name not in inst.cls.slots:
-        raise NativeError(f"{inst.cls.name} has no slot {name}")
-    if name not in inst.slots:
-        raise NativeError(f"the slot {name} of {inst.cls.name} is unbound")
-    return inst.slots[name]
-
-
-def _set_slot_value(obj: Any, slot: Any, value: Any) -> Any:
-    inst, name = _instance(obj), _slot_name(slot)
-    if name not in inst.cls.slots:
-        raise NativeError(f"{inst.cls.name} has no slot {name}")
-    inst.slots[name] = value
-    return value
-
-
-def _slot_boundp(obj: Any, slot: Any) -> Any:
-    return truth(_slot_name(slot) in _instance(obj).slots)
-
-
-def _struct_ref(cls: Any, slot: Any, obj: Any) -> Any:
-    """A defstruct accessor: `obj` must be of the struct type (or a sub-struct)."""
-    if not isinstance(obj, Instance) or cls.name not in obj.cls.precedence:
-        raise NativeError(f"{lisp_text(obj)} is not a {cls.name}")
-    return _slot_value(obj, slot)
-
-
-def _copy_instance(obj: Any) -> Instance:
-    inst = _instance(obj)
-    return Instance(inst.cls, dict(inst.slots))
-
-
-# ---------------------------------------------------------------- types
-
-_NUMBER_TYPES = {"NUMBER", "REAL", "RATIONAL"}
-
-
-def _is_number(x: Any) -> bool:
-    return isinstance(x, int | Fraction) and not isinstance(x, bool)
-
-
-def _is_function(x: Any) -> bool:
-    from seecer.cpl.interp import Closure, FunctionValue
-
-    return isinstance(x, Closure | FunctionValue)
-
-
-def class_name_of(x: Any) -> str:
-    """The name of the most specific class of a value (for method dispatch)."""
-    if isinstance(x, Instance):
-        return x.cls.name
-    return class_precedence(x)[0]
-
-
-def class_precedence(x: Any) -> tuple[str, ...]:
-    """The class precedence list of a value, most specific first, ending in T."""
-    if isinstance(x, Instance):
-        return x.cls.precedence
-    if x is None:
-        return ("NULL", "SYMBOL", "LIST", "SEQUENCE", "T")
-    if x is True:
-        return ("BOOLEAN", "SYMBOL", "T")
-    if isinstance(x, Keyword):
-        return ("KEYWORD", "SYMBOL", "T")
-    if isinstance(x, Symbol):
-        return ("SYMBOL", "T")
-    if isinstance(x, int):
-        return ("INTEGER", "RATIONAL", "REAL", "NUMBER", "T")
-    if isinstance(x, Fraction):
-        return ("FLOAT", "REAL", "NUMBER", "T")
-    if isinstance(x, str):
-        return ("STRING", "VECTOR", "ARRAY", "SEQUENCE", "T")
-    if isinstance(x, tuple):
-        return ("CONS", "LIST", "SEQUENCE", "T")
-    if isinstance(x, LispVector):
-        return ("VECTOR", "ARRAY", "SEQUENCE", "T")
-    if isinstance(x, HashTable):
-        return ("HASH-TABLE", "T")
-    if isinstance(x, DesignatorValue):
-        return (f"{x.kind.upper()}-DESIGNATOR", "DESIGNATOR", "T")
-    if isinstance(x, Failure):
-        chain = [x.type]
-        while chain[-1] != "CONDITION":
-            chain.append(CONDITION_PARENTS.get(chain[-1], "PLAN-FAILURE"))
-        return (*chain, "T")
-    if isinstance(x, Vec3):
-        return ("3D-VECTOR", "T")
-    if isinstance(x, Quaternion):
-        return ("QUATERNION", "T")
-    if isinstance(x, Pose):
-        return ("POSE-STAMPED", "POSE", "T") if x.frame is not None else ("POSE", "T")
-    if _is_function(x):
-        return ("FUNCTION", "T")
-    return ("T",)
-
-
-def typep(x: Any, spec: Any) -> bool:
-    """`(typep x 'spec)` for class names, the CL type names plans use, and
-    `(or ...)`, `(and ...)`, `(not ...)`, `(member ...)`, `(eql x)`, `(integer lo hi)`."""
-    if spec is True:
-        return True
-    if spec is None:
-        return False
-    if isinstance(spec, tuple) and spec and isinstance(spec[0], Symbol):
-        head, args = spec[0].name, spec[1:]
-        if head == "OR":
-            return any(typep(x, s) for s in args)
-        if head == "AND":
-            return all(typep(x, s) for s in args)
-        if head == "NOT" and len(args) == 1:
-            return not typep(x, args[0])
-        if head == "MEMBER":
-            return any(eql(x, a) for a in args)
-        if head == "EQL" and len(args) == 1:
-            return eql(x, args[0])
-        if head in ("INTEGER", "REAL", "NUMBER", "RATIONAL", "FLOAT"):
-            if not typep(x, Symbol(head)):
-                return False
-            low = args[0] if args else None
-            high = args[1] if len(args) > 1 else None
-            low_ok = low is None or low == Symbol("*") or x >= low
-            return low_ok and (high is None or high == Symbol("*") or x <= high)
-        raise NativeError(f"type specifier {lisp_text(spec)} is not supported")
-    if not isinstance(spec, Symbol | Keyword):
-        raise NativeError(f"not a type specifier: {lisp_text(spec)}")
-    name = spec.name
-    if name == "ATOM":
-        return not (isinstance(x, tuple) and x)
-    if name in ("FIXNUM", "BIT", "UNSIGNED-BYTE"):
-        return isinstance(x, int) and not isinstance(x, bool) and (name == "FIXNUM" or x >= 0)
-    if name in _NUMBER_TYPES:
-        return _is_number(x)
-    if name in ("FLOAT", "SINGLE-FLOAT", "DOUBLE-FLOAT", "RATIO"):
-        return isinstance(x, Fraction)
-    if name == "SIMPLE-STRING":
-        return isinstance(x, str)
-    if name == "CONDITION" or name in CONDITION_PARENTS:
-        return isinstance(x, Failure) and condition_isa(x.type, name)
-    if isinstance(x, Failure):
-        return condition_isa(x.type, name)
-    return name in class_precedence(x)
-
-
-# ---------------------------------------------------------------- conditions
-
-
-def _make_condition(ctype: Any, *initargs: Any) -> Failure:
-    if not isinstance(ctype, Symbol | Keyword):
-        raise NativeError(f"not a condition type: {lisp_text(ctype)}")
-    opts = dict(zip(initargs[::2], initargs[1::2], strict=False))
-    control = opts.get(Keyword("FORMAT-CONTROL"))
-    message = ""
-    if isinstance(control, str):
-        from seecer.cpl.interp import format_text
-
-        message = format_text(control, as_list(opts.get(Keyword("FORMAT-ARGUMENTS"))))
-    return Failure(ctype.name, message, tuple(initargs))
-
-
-def _error_object(datum: Any, *args: Any) -> Failure:
-    """The condition `(error datum args...)` signals."""
-    if isinstance(datum, Failure):
-        return datum
-    if isinstance(datum, str):
-        from seecer.cpl.interp import format_text
-
-        return Failure("SIMPLE-ERROR", format_text(datum, args), args)
-    if isinstance(datum, Symbol | Keyword):
-        return _make_condition(datum, *args)
-    raise NativeError(f"ERROR with {lisp_text(datum)}")
-
-
-def _condition_message(cond: Any) -> Any:
-    if not isinstance(cond, Failure):
-        raise NativeError(f"not a condition: {lisp_text(cond)}")
-    return cond.message
-
-
-# ---------------------------------------------------------------- streams
-
-
-def _make_string_stream() -> StringStream:
-    return StringStream()
-
-
-def _stream_write(stream: Any, text: Any) -> Any:
-    if not isinstance(stream, StringStream):
-        raise NativeError(f"not a string output stream: {lisp_text(stream)}")
-    stream.parts.append(text)
-    return None
-
-
-def _stream_contents(stream: Any) -> str:
-    if not isinstance(stream, StringStream):
-        raise NativeError(f"not a string output stream: {lisp_text(stream)}")
-    text = "".join(stream.parts)
-    stream.parts.clear()
-    return text
-
-
-def _string_stream_p(x: Any) -> Any:
-    return truth(isinstance(x, StringStream))
-
-
-# ---------------------------------------------------------------- registration
 
 ANY = None
 
@@ -761,18 +383,18 @@ _TABLE: dict[str, tuple[Callable[..., Any], int, int | None]] = {
     "%DLIST": (_dlist, 2, 2),
     "%PUTF": (_putf, 3, 3),
     "%SET-NTH": (_set_nth, 3, 3),
-    "%PUTHASH": (_puthash, 3, 3),
-    "%SET-AREF": (_set_aref, 3, 3),
-    "%SET-SLOT-VALUE": (_set_slot_value, 3, 3),
-    "%STRUCT-REF": (_struct_ref, 3, 3),
-    "%HASH-ENTRIES": (_hash_entries, 1, 1),
-    "%ERROR-OBJECT": (_error_object, 1, ANY),
-    "%CONDITION-OBJECT": (_error_object, 1, ANY),
-    "%MAKE-STRING-STREAM": (_make_string_stream, 0, 0),
-    "%STREAM-WRITE": (_stream_write, 2, 2),
-    "%STREAM-CONTENTS": (_stream_contents, 1, 1),
-    "%STRING-STREAM-P": (_string_stream_p, 1, 1),
-    "%COPY-INSTANCE": (_copy_instance, 1, 1),
+    "%PUTHASH": (puthash, 3, 3),
+    "%SET-AREF": (set_aref, 3, 3),
+    "%SET-SLOT-VALUE": (set_slot_value, 3, 3),
+    "%STRUCT-REF": (struct_ref, 3, 3),
+    "%HASH-ENTRIES": (hash_entries, 1, 1),
+    "%ERROR-OBJECT": (error_object, 1, ANY),
+    "%CONDITION-OBJECT": (error_object, 1, ANY),
+    "%MAKE-STRING-STREAM": (make_string_stream, 0, 0),
+    "%STREAM-WRITE": (stream_write, 2, 2),
+    "%STREAM-CONTENTS": (stream_contents, 1, 1),
+    "%STRING-STREAM-P": (string_stream_p, 1, 1),
+    "%COPY-INSTANCE": (copy_instance, 1, 1),
     # lists
     "CADR": (lambda x: NATIVES["SECOND"](x), 1, 1),
     "CDDR": (lambda x: lisp_list(as_list(x)[2:]), 1, 1),
@@ -803,7 +425,7 @@ _TABLE: dict[str, tuple[Callable[..., Any], int, int | None]] = {
     "ADJOIN": (lambda x, lst: lst if NATIVES["MEMBER"](x, lst) else (x, *as_list(lst)), 2, 2),
     "FIND": (_find, 2, 2),
     "POSITION": (_position, 2, 2),
-    "COUNT": (lambda x, s: sum(1 for i in _sequence(s) if eql(x, i)), 2, 2),
+    "COUNT": (lambda x, s: sum(1 for i in as_sequence(s) if eql(x, i)), 2, 2),
     "MAKE-LIST": (_make_list, 1, 3),
     "LIST-LENGTH": (lambda x: len(as_list(x)), 1, 1),
     "ATOM": (lambda x: truth(not (isinstance(x, tuple) and x)), 1, 1),
@@ -811,10 +433,10 @@ _TABLE: dict[str, tuple[Callable[..., Any], int, int | None]] = {
     # numbers
     "INTEGERP": (lambda x: truth(isinstance(x, int) and not isinstance(x, bool)), 1, 1),
     "FLOATP": (lambda x: truth(isinstance(x, Fraction)), 1, 1),
-    "RATIONALP": (lambda x: truth(_is_number(x)), 1, 1),
-    "REALP": (lambda x: truth(_is_number(x)), 1, 1),
-    "EVENP": (lambda x: truth(_int(x) % 2 == 0), 1, 1),
-    "ODDP": (lambda x: truth(_int(x) % 2 == 1), 1, 1),
+    "RATIONALP": (lambda x: truth(is_number(x)), 1, 1),
+    "REALP": (lambda x: truth(is_number(x)), 1, 1),
+    "EVENP": (lambda x: truth(as_int(x) % 2 == 0), 1, 1),
+    "ODDP": (lambda x: truth(as_int(x) % 2 == 1), 1, 1),
     "FLOOR": (lambda *a: _division("floor")(*a)[0], 1, 2),
     "CEILING": (lambda *a: _division("ceiling")(*a)[0], 1, 2),
     "TRUNCATE": (lambda *a: _division("truncate")(*a)[0], 1, 2),
@@ -822,11 +444,11 @@ _TABLE: dict[str, tuple[Callable[..., Any], int, int | None]] = {
     "REM": (_rem, 2, 2),
     "EXPT": (_expt, 2, 2),
     "SQRT": (_sqrt, 1, 1),
-    "ISQRT": (lambda x: math.isqrt(_int(x)), 1, 1),
-    "GCD": (lambda *xs: math.gcd(*(_int(x) for x in xs)), 0, ANY),
-    "LCM": (lambda *xs: math.lcm(*(_int(x) for x in xs)), 0, ANY),
-    "SIGNUM": (lambda x: (_num(x) > 0) - (_num(x) < 0), 1, 1),
-    "FLOAT": (lambda x, proto=None: _num(x), 1, 2),
+    "ISQRT": (lambda x: math.isqrt(as_int(x)), 1, 1),
+    "GCD": (lambda *xs: math.gcd(*(as_int(x) for x in xs)), 0, ANY),
+    "LCM": (lambda *xs: math.lcm(*(as_int(x) for x in xs)), 0, ANY),
+    "SIGNUM": (lambda x: (as_number(x) > 0) - (as_number(x) < 0), 1, 1),
+    "FLOAT": (lambda x, proto=None: as_number(x), 1, 2),
     "SIN": (_float_fn(math.sin), 1, 1),
     "COS": (_float_fn(math.cos), 1, 1),
     "TAN": (_float_fn(math.tan), 1, 1),
@@ -836,10 +458,10 @@ _TABLE: dict[str, tuple[Callable[..., Any], int, int | None]] = {
     "EXP": (_float_fn(math.exp), 1, 1),
     "LOG": (_float_fn(math.log), 1, 2),
     # strings and symbols
-    "STRING": (_string, 1, 1),
-    "SYMBOL-NAME": (_string, 1, 1),
-    "STRING-UPCASE": (lambda s: _string(s).upper(), 1, 1),
-    "STRING-DOWNCASE": (lambda s: _string(s).lower(), 1, 1),
+    "STRING": (as_string, 1, 1),
+    "SYMBOL-NAME": (as_string, 1, 1),
+    "STRING-UPCASE": (lambda s: as_string(s).upper(), 1, 1),
+    "STRING-DOWNCASE": (lambda s: as_string(s).lower(), 1, 1),
     "STRING=": (_string_compare(lambda a, b: a == b), 2, 2),
     "STRING-EQUAL": (_string_compare(lambda a, b: a == b, fold=True), 2, 2),
     "STRING<": (_string_compare(lambda a, b: a < b), 2, 2),
@@ -854,26 +476,26 @@ _TABLE: dict[str, tuple[Callable[..., Any], int, int | None]] = {
     "SLEEP": (lambda seconds: None, 1, 1),
     "GENSYM": (_gensym, 0, 1),
     "INTERN": (_intern, 1, 2),
-    "MAKE-KEYWORD": (lambda s: Keyword(_string(s).upper()), 1, 1),
-    "EQUALP": (lambda a, b: truth(_equalp(a, b)), 2, 2),
+    "MAKE-KEYWORD": (lambda s: Keyword(as_string(s).upper()), 1, 1),
+    "EQUALP": (lambda a, b: truth(equalp(a, b)), 2, 2),
     # hash tables and arrays
-    "MAKE-HASH-TABLE": (_make_hash_table, 0, ANY),
-    "GETHASH": (lambda *a: _gethash_values(*a)[0], 2, 3),
-    "REMHASH": (_remhash, 2, 2),
-    "CLRHASH": (_clrhash, 1, 1),
-    "HASH-TABLE-COUNT": (lambda t: len(_table(t).items), 1, 1),
+    "MAKE-HASH-TABLE": (make_hash_table, 0, ANY),
+    "GETHASH": (lambda *a: gethash_values(*a)[0], 2, 3),
+    "REMHASH": (remhash, 2, 2),
+    "CLRHASH": (clrhash, 1, 1),
+    "HASH-TABLE-COUNT": (lambda t: len(as_table(t).items), 1, 1),
     "HASH-TABLE-P": (lambda t: truth(isinstance(t, HashTable)), 1, 1),
-    "MAKE-ARRAY": (_make_array, 1, ANY),
+    "MAKE-ARRAY": (make_array, 1, ANY),
     "VECTOR": (lambda *xs: LispVector(list(xs)), 0, ANY),
-    "AREF": (_aref, 2, 2),
-    "SVREF": (_aref, 2, 2),
+    "AREF": (aref, 2, 2),
+    "SVREF": (aref, 2, 2),
     # objects, types, conditions
-    "SLOT-VALUE": (_slot_value, 2, 2),
-    "SLOT-BOUNDP": (_slot_boundp, 2, 2),
+    "SLOT-VALUE": (slot_value, 2, 2),
+    "SLOT-BOUNDP": (slot_boundp, 2, 2),
     "TYPEP": (lambda x, spec: truth(typep(x, spec)), 2, 2),
-    "FUNCTIONP": (lambda x: truth(_is_function(x)), 1, 1),
-    "MAKE-CONDITION": (_make_condition, 1, ANY),
-    "CONDITION-MESSAGE": (_condition_message, 1, 1),
+    "FUNCTIONP": (lambda x: truth(is_function(x)), 1, 1),
+    "MAKE-CONDITION": (make_condition, 1, ANY),
+    "CONDITION-MESSAGE": (condition_message, 1, 1),
 }
 
 #: natives returning several values: name -> all values
@@ -882,7 +504,7 @@ MULTIPLE_VALUES: dict[str, Callable[..., tuple]] = {
     "CEILING": _division("ceiling"),
     "TRUNCATE": _division("truncate"),
     "ROUND": _division("round"),
-    "GETHASH": _gethash_values,
+    "GETHASH": gethash_values,
 }
 
 #: name -> argument positions the symbolic interpreter makes concrete (see the docstring)
