@@ -8,7 +8,8 @@ macro (`macros.py`) and a macro call at top level is expanded; `defclass`,
 (`clos.py`); the Lisp prelude (`prelude.py`: `remove-if`, `reduce`, `sort`, `pi`, ...)
 contributes the definitions the program mentions and does not define itself.
 
-Importing this module registers the special forms of `clforms.py` and `places.py`.
+Importing this module registers the special forms of `clforms.py`, `cplforms.py`,
+`places.py` and the other form modules.
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ from dataclasses import dataclass, field
 from seecer.cpl import (  # noqa: F401
     clforms,
     clos,
+    cplforms,
     crammacros,
     designators,
     macros,

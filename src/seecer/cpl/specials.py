@@ -440,7 +440,7 @@ def _children(ex: ExpansionContext, form: SList, scope: Scope) -> tuple[c.Expr, 
     return ex.exprs(form.items[1:], scope)
 
 
-# `par` and `pursue` are in clforms.py (their whenever / wait-for children).
+# `par` and `pursue` are in cplforms.py (their whenever / wait-for children).
 
 
 @special("SEQ")
