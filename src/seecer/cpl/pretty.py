@@ -2,27 +2,14 @@
 
 from __future__ import annotations
 
-from fractions import Fraction
-
 from seecer.cpl import core as c
-from seecer.cpl.forms import Keyword, Symbol
+from seecer.cpl.forms import Symbol
+from seecer.cpl.values import lisp_text
 
 
 def value_text(value: object) -> str:
-    """A value printed the way Lisp would print it (decimals as decimals)."""
-    if value is None:
-        return "NIL"
-    if value is True:
-        return "T"
-    if isinstance(value, Fraction):
-        return str(value.numerator) if value.denominator == 1 else repr(float(value))
-    if isinstance(value, str):
-        return '"' + value + '"'
-    if isinstance(value, Keyword | Symbol):
-        return str(value)
-    if isinstance(value, tuple):
-        return "(" + " ".join(value_text(v) for v in value) + ")"
-    return str(value)
+    """A value printed the way Lisp would print it (`~s`; decimals as decimals)."""
+    return lisp_text(value)
 
 
 def pretty(e: c.Expr | c.Handler) -> str:
