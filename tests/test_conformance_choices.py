@@ -11,6 +11,7 @@ import pytest
 from seecer.dec.completion import MAX_CLAUSES
 from seecer.dec.errors import DecSemanticError
 from seecer.dec.reasoner import load_domain, run
+from seecer.report.json import model as model_json
 
 EC = "load foundations/Root.e\nload foundations/EC.e\n"
 T1 = "range time 0 1\nrange offset 1 1\n"
@@ -23,7 +24,7 @@ def solve(tmp_path: Path, text: str):
 
 
 def fluents(result, t: int) -> list[list[str]]:
-    return [m.to_json()["fluents"][str(t)] for m in result.models]
+    return [model_json(m)["fluents"][str(t)] for m in result.models]
 
 
 def test_no_variables_is_one_model(tmp_path):
@@ -47,7 +48,7 @@ def test_atom_only_in_a_satisfied_clause_is_not_counted(tmp_path):
     text += "Theta: Red(D1).\n[door] Red(door) | Blue(door).\ncompletion Theta Red\n" + T1
     r = solve(tmp_path, text)
     assert r.count == 1
-    assert set(r.models[0].to_json()["atoms"]) >= {"Red(D1)", "Blue(D2)"}
+    assert set(model_json(r.models[0])["atoms"]) >= {"Red(D1)", "Blue(D2)"}
 
 
 EFFECT = (
@@ -123,4 +124,4 @@ def test_effect_predicate_in_a_constraint_is_the_circumscribed_one(tmp_path):
     text += "[time] !Initiates(E(),F(),time) | Happens(D(),time).\ncompletion Happens\n" + T1
     r = solve(tmp_path, text)
     assert r.count == 2
-    assert all(m.to_json()["happens"]["0"] == [] for m in r.models)
+    assert all(model_json(m)["happens"]["0"] == [] for m in r.models)

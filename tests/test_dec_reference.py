@@ -16,6 +16,7 @@ import pytest
 
 from seecer.dec.reasoner import load_domain, run
 from seecer.dec.session import Session
+from seecer.report.json import model as model_json
 
 CORPUS = Path(__file__).parent / "dec_reference"
 FILES = sorted(CORPUS.glob("*.e"))
@@ -45,7 +46,7 @@ def test_reference_count(path: Path):
 
 
 def _key(model) -> tuple:
-    j = model.to_json()
+    j = model_json(model)
     return (
         tuple(sorted((k, tuple(v)) for k, v in j["fluents"].items())),
         tuple(sorted((k, tuple(v)) for k, v in j["happens"].items())),

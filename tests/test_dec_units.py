@@ -25,6 +25,7 @@ from seecer.dec.model import DecModel, listing_lines, normal_diff
 from seecer.dec.parser import parse_file, parse_text
 from seecer.dec.reasoner import load_domain, run
 from seecer.dec.solve import enumerate_models
+from seecer.report.json import model as model_json
 
 # ---------------------------------------------------------------- helpers
 
@@ -852,7 +853,7 @@ def test_model_helpers():
     assert m.happens(1) == []
     assert m.holds(("Awake", "James"), 0) is False
     assert m.holds(("Awake", "James"), 9) is None
-    assert m.to_json() == {
+    assert model_json(m) == {
         "fluents": {
             "0": ["In(James, Kitchen)"],
             "1": ["Awake(James)", "In(James, Kitchen)"],

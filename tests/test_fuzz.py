@@ -40,9 +40,9 @@ from hypothesis import strategies as st
 # that each forked run pays only for its own work.
 import seecer.dec.reasoner  # noqa: F401
 import seecer.dec.report  # noqa: F401
+import seecer.report.json  # noqa: F401
+import seecer.report.text  # noqa: F401
 import seecer.verify.plan  # noqa: F401
-import seecer.verify.plan_report  # noqa: F401
-import seecer.verify.report  # noqa: F401
 import seecer.verify.sequence  # noqa: F401
 from seecer.cli import main
 from seecer.dec.parser import _lark

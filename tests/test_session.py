@@ -17,6 +17,7 @@ from conftest import SHARED
 
 from seecer.dec.reasoner import load_domain, run
 from seecer.dec.session import Session
+from seecer.report.json import model as model_json
 
 EXAMPLES = expected_examples() if (SHARED / "examples" / "list").exists() else []
 CAP = 40
@@ -33,7 +34,7 @@ def in_shared():
 
 
 def key(model) -> tuple:
-    j = model.to_json()
+    j = model_json(model)
     return (
         tuple(sorted((k, tuple(v)) for k, v in j["fluents"].items())),
         tuple(sorted((k, tuple(v)) for k, v in j["happens"].items())),

@@ -104,14 +104,15 @@ class PlanReport(_Report):
 
     def to_json(self) -> dict:
         """The `seecer verify --json` object (docs/json.md)."""
-        from seecer.report.shared_json import verify_json
+        from seecer.report import json
 
-        return verify_json(self.result)
+        return json.plan(self.result)
 
     def to_text(self) -> str:
-        from seecer.verify.plan_report import text_report
+        """The text report (as `seecer verify` prints it)."""
+        from seecer.report import text
 
-        return text_report(self.result)
+        return text.plan(self.result)
 
 
 @dataclass
@@ -127,14 +128,15 @@ class SequenceReport(_Report):
 
     def to_json(self) -> dict:
         """The `seecer sequence --json` object (docs/json.md)."""
-        from seecer.report.shared_json import sequence_json
+        from seecer.report import json
 
-        return sequence_json(self.result)
+        return json.sequence(self.result)
 
     def to_text(self) -> str:
-        from seecer.verify.report import text_report
+        """The text report (as `seecer sequence` prints it)."""
+        from seecer.report import text
 
-        return text_report(self.result)
+        return text.sequence(self.result)
 
 
 def _domain(env: PathLike | Domain, include_dirs: Sequence[PathLike]) -> tuple[Domain, str]:

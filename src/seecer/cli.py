@@ -40,8 +40,6 @@ EXIT_INTERRUPTED = 130
 
 def _dec(args: argparse.Namespace) -> int:
     from seecer.dec.reasoner import load_domain, run
-    from seecer.dec.report import text_report
-    from seecer.report.shared_json import dec_json
 
     if args.models < 0:
         raise SeecerError("--models must be 0 (all) or a positive number")
@@ -56,19 +54,13 @@ def _dec(args: argparse.Namespace) -> int:
             file=sys.stderr,
         )
     result = run(dom, args.models, solver=args.solver)
-    if _reports(args, lambda: _views().from_dec(result, args.solver)):
-        pass
-    elif args.json:
-        print(json.dumps(dec_json(result, args.solver), indent=2))
-    else:
-        print(text_report(result, args.solver))
+    view = lambda: _views().from_dec(result, args.solver)  # noqa: E731
+    _emit(args, _output("dec", result, solver=args.solver, make_view=view))
     return EXIT_OK
 
 
 def _sequence(args: argparse.Namespace) -> int:
     from seecer.dec.reasoner import load_domain
-    from seecer.report.shared_json import sequence_json
-    from seecer.verify.report import text_report
     from seecer.verify.sequence import InconsistentSequence, verify_sequence
 
     actions, lines = _actions(args)
@@ -80,19 +72,13 @@ def _sequence(args: argparse.Namespace) -> int:
     except InconsistentSequence as exc:
         for note in exc.warnings:
             print(note, file=sys.stderr)
-        if args.json:
-            print(json.dumps(exc.to_json(), indent=2))
-            args.json_done = True
+        _emit_failure(args, _output("sequence_inconsistency", exc))
         raise
     for note in result.warnings:
         print(note, file=sys.stderr)
     code = result.verdict.exit_code
-    if _reports(args, lambda: _views().from_sequence(result, lines, dom), code):
-        pass
-    elif args.json:
-        print(json.dumps(sequence_json(result), indent=2))
-    else:
-        print(text_report(result))
+    view = lambda: _views().from_sequence(result, lines, dom)  # noqa: E731
+    _emit(args, _output("sequence", result, code, make_view=view))
     return code
 
 
@@ -122,26 +108,45 @@ def _views():
     return view
 
 
-def _reports(args: argparse.Namespace, make_view, exit_code: int = EXIT_OK) -> bool:
-    """Write the `--html` report and the `--format sarif` log; True when one of
-    them took stdout (`--html -`, SARIF), so the text or JSON report is not
-    printed over it."""
+def _output(kind: str, result, exit_code: int = EXIT_OK, **more):
+    from seecer.report.formats import Output
+
+    return Output(kind, result, exit_code, **more)
+
+
+def _stdout_format(args: argparse.Namespace) -> str:
+    """The format of what goes to stdout: `--format sarif`, the HTML report for
+    `--html -`, JSON for `--json`/`--format json`, else text."""
+    if getattr(args, "format", None) == "sarif":
+        return "sarif"
+    if getattr(args, "html", None) == "-":
+        return "html"
+    return "json" if getattr(args, "json", False) else "text"
+
+
+def _emit(args: argparse.Namespace, out) -> None:
+    """Write a command's result: the `--html FILE` report, then stdout's document
+    in the format the flags choose (see `seecer.report.formats`)."""
+    from seecer.report import formats
+
     target = getattr(args, "html", None)
-    sarif = getattr(args, "format", None) == "sarif"
-    if target is None and not sarif:
-        return False
-    if sarif and target == "-":
+    fmt = _stdout_format(args)
+    if fmt == "sarif" and target == "-":
         raise SeecerError("--html - and --format sarif both write to stdout: give --html FILE")
-    view = make_view()
-    if target is not None:
+    if target not in (None, "-"):
         from seecer.report.html import write_html
 
-        write_html(view, target)
-    if sarif:
-        from seecer.report.sarif import sarif_log
+        write_html(out.view(), target)
+    formats.write(fmt, out)
 
-        print(json.dumps(sarif_log(view, exit_code), indent=2))
-    return target == "-" or sarif
+
+def _emit_failure(args: argparse.Namespace, out) -> None:
+    """Write an inconsistency or an input error on stdout where the format has a
+    document for it (`--json`: one object; text: none, the message is on stderr)."""
+    from seecer.report import formats
+
+    if formats.write("json" if getattr(args, "json", False) else "text", out):
+        args.output_done = True
 
 
 def _jobs(jobs: int, backend: str) -> int:
@@ -163,10 +168,8 @@ def _jobs(jobs: int, backend: str) -> int:
 
 def _verify(args: argparse.Namespace) -> int:
     from seecer.dec.reasoner import load_domain
-    from seecer.report.shared_json import verify_json
     from seecer.verify.binding import Binding
     from seecer.verify.plan import PlanOptions, PlanVerifier
-    from seecer.verify.plan_report import text_report
 
     started = time.perf_counter()
     inputs: dict[str, str] = {}
@@ -233,20 +236,13 @@ def _verify(args: argparse.Namespace) -> int:
     else:
         result = _run_with_progress(verifier)
     if result.inconsistency is not None:
-        data = {"verdict": "inconsistent", "inconsistency": result.inconsistency}
-        if args.json:
-            print(json.dumps(data, indent=2))
-            args.json_done = True
+        _emit_failure(args, _output("plan_inconsistency", result))
         from seecer.api import plan_inconsistency_message
 
         raise SeecerError(plan_inconsistency_message(result.inconsistency))
     code = result.verdict.exit_code
-    if _reports(args, lambda: _views().from_plan(result, args.plan[0], args.env), code):
-        pass
-    elif args.json:
-        print(json.dumps(verify_json(result), indent=2))
-    else:
-        print(text_report(result))
+    view = lambda: _views().from_plan(result, args.plan[0], args.env)  # noqa: E731
+    _emit(args, _output("plan", result, code, make_view=view))
     return code
 
 
@@ -536,10 +532,15 @@ def _add_plan_reading(parser: argparse.ArgumentParser) -> None:
 
 
 def _check(args: argparse.Namespace) -> int:
-    from seecer.cpl.check import check, plan_features
+    from seecer.cpl.check import check_plan, plan_features
 
     features = plan_features(args.feature, args.no_feature)
-    return check(args.plan, args.entry, features, args.strict, args.json)
+    loaded, ok = check_plan(args.plan, args.entry, features, args.strict)
+    if args.json:
+        for w in loaded.warnings:
+            print(f"{w.span}: warning: {w.message}" if w.span else f"warning: {w}", file=sys.stderr)
+    _emit(args, _output("check", (loaded, ok)))
+    return EXIT_OK if ok else EXIT_BAD_INPUT
 
 
 # Stacks tried for the command's thread, largest first: long formulas nest deeply.
@@ -668,10 +669,10 @@ def _main(argv: Sequence[str] | None = None) -> int:
         sys.stderr.write(text)
         code = int(exc.code or 0)
         if want_json and code == EXIT_BAD_INPUT:
-            from seecer.report.shared_json import error_json
+            from seecer.report.json import error
 
             last = text.strip().splitlines()[-1] if text.strip() else "error: bad arguments"
-            print(json.dumps(error_json(SeecerError(last.split("error: ", 1)[-1]))))
+            print(json.dumps(error(SeecerError(last.split("error: ", 1)[-1]))))
         return code
     sys.stderr.write(captured.getvalue())
     if getattr(args, "format", None) == "json":
@@ -688,10 +689,8 @@ def _main(argv: Sequence[str] | None = None) -> int:
                 return args.func(args)
         except SeecerError as exc:
             print(f"seecer: error: {exc}" if exc.span is None else str(exc), file=sys.stderr)
-            if getattr(args, "json", False) and not getattr(args, "json_done", False):
-                from seecer.report.shared_json import error_json
-
-                print(json.dumps(error_json(exc), indent=2))
+            if not getattr(args, "output_done", False):
+                _emit_failure(args, _output("error", exc))
             return EXIT_BAD_INPUT
         except KeyboardInterrupt:
             print("seecer: interrupted", file=sys.stderr)

@@ -9,7 +9,6 @@ JSON output: `{"ok", "errors": [{"file","line","col","message"}],
 
 from __future__ import annotations
 
-import json
 import sys
 from collections.abc import Iterable, Sequence
 from typing import TextIO
@@ -26,36 +25,19 @@ def plan_features(add: Iterable[str] = (), remove: Iterable[str] = ()) -> frozen
     return features_with(add, remove)
 
 
-def check(
+def check_plan(
     paths: Sequence[str],
     entry: str | None = None,
     features: Iterable[str] | None = None,
     strict: bool = False,
-    as_json: bool = False,
-    out: TextIO | None = None,
-    err: TextIO | None = None,
-) -> int:
-    """Run `seecer check`; returns the exit code (0 supported, 2 otherwise)."""
-    out = out or sys.stdout
-    err = err or sys.stderr
+) -> tuple[Loaded, bool]:
+    """Run `seecer check`: the loaded files and whether the code is supported (the
+    reports are `seecer.report.text.check` and `seecer.report.json.check`)."""
     loaded = load_plan_files(paths, features, entry, strict)
     known = loaded.entry in loaded.program.functions or loaded.entry in loaded.failed
     if entry is not None and not known:
         loaded.errors.append(CplError(f"the plan has no function {entry} (use --entry)"))
-    ok = not loaded.errors
-    if as_json:
-        for w in loaded.warnings:
-            print(f"{w.span}: warning: {w.message}" if w.span else f"warning: {w}", file=err)
-        print(json.dumps(_json(loaded, ok), indent=2), file=out)
-        return 0 if ok else 2
-    for e in loaded.errors:
-        print(str(e) if e.span else f"seecer: error: {e.message}", file=out)
-    for w in loaded.warnings:
-        print(f"{w.span}: warning: {w.message}", file=out)
-    for x in loaded.externals:
-        print(external_note(x), file=out)
-    print(summary(loaded), file=out)
-    return 0 if ok else 2
+    return loaded, not loaded.errors
 
 
 def external_note(x: External) -> str:
@@ -71,32 +53,6 @@ def summary(loaded: Loaded) -> str:
         f"{n_err} error{'s' * (n_err != 1)}, {n_warn} warning{'s' * (n_warn != 1)}, "
         f"{n_ext} external{'s' * (n_ext != 1)}"
     )
-
-
-def _json(loaded: Loaded, ok: bool) -> dict:
-    return {
-        "ok": ok,
-        "errors": [
-            {
-                "file": e.span.file if e.span else None,
-                "line": e.span.line if e.span else None,
-                "col": e.span.column if e.span else None,
-                "message": e.message,
-            }
-            for e in loaded.errors
-        ],
-        "externals": [
-            {
-                "name": x.shown.lower(),
-                "file": x.span.file,
-                "line": x.span.line,
-                "col": x.span.column,
-            }
-            for x in loaded.externals
-        ],
-        "functions": loaded.functions,
-        "supported": loaded.supported,
-    }
 
 
 def load_for_verify(

@@ -39,18 +39,6 @@ class DecModel:
             if k[0] != "HoldsAt" and not (k[0] == "Happens" and v)
         ]
 
-    def to_json(self) -> dict:
-        times = range(self.tmin, self.tmax + 1)
-        return {
-            "fluents": {str(t): [format_value(f) for f in self.true_fluents(t)] for t in times},
-            "happens": {str(t): [format_value(e) for e in self.happens(t)] for t in times},
-            "atoms": sorted(
-                format_atom(k[0], k[1])
-                for k, v in self.values.items()
-                if v and k[0] not in ("HoldsAt", "Happens")
-            ),
-        }
-
 
 def _time_index(key: tuple, tmin: int, tmax: int) -> int | None:
     """The timepoint an atom is listed under when timediff is off.

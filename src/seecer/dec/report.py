@@ -1,11 +1,12 @@
-"""Text and JSON reports of a reasoner run, in the DEC reasoner's output format."""
+"""What the reports of a reasoner run say about it: the files' sizes, the model
+listings, why there is no model (the text and JSON reports are `seecer.report`'s)."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
 from seecer.dec.domain import Domain
-from seecer.dec.model import listing_lines, normal_diff
+from seecer.dec.model import listing_lines
 from seecer.dec.reasoner import RunResult
 
 
@@ -33,43 +34,6 @@ def model_listings(result: RunResult) -> list[list[str]]:
         listing_lines(m, dom.option_on("timediff"), dom.option_on("showpred"))
         for m in result.models
     ]
-
-
-def text_report(result: RunResult, solver_name: str) -> str:
-    """The full listing: loads, sizes, models (or why there are none), timings."""
-    dom = result.domain
-    enc = result.encoding
-    out: list[str] = [f"loading {f}" for f in dom.files]
-    out.append(f"{enc.num_vars} variables and {len(enc.clauses)} clauses")
-    out.append(f"{solver_name} solver")
-    n = result.count
-    more = "" if result.exhausted else " (limit reached; there may be more)"
-    out.append(f"{n} model{'s' if n != 1 else ''}{more}")
-    listings = model_listings(result)
-    modeldiff = dom.option_on("modeldiff")
-    previous: list[str] | None = None
-    for k, lines in enumerate(listings, start=1):
-        out.append("---")
-        if modeldiff and previous is not None:
-            diff = normal_diff(previous, lines)
-            out.append(f"model {k} diff:" + _first(diff))
-            out.extend(diff[1:])
-            out.append("")
-        else:
-            out.append(f"model {k}:")
-            out.extend(lines)
-        previous = lines
-    if n == 0:
-        out.extend(explain_unsat(result))
-    out.extend(file_summaries(dom))
-    out.append(f"encoding {result.encode_seconds:.1f}s")
-    out.append(f"solution {result.solve_seconds:.1f}s")
-    out.append(f"total {result.encode_seconds + result.solve_seconds:.1f}s")
-    return "\n".join(out)
-
-
-def _first(lines: list[str]) -> str:
-    return lines[0] if lines else ""
 
 
 def explain_unsat(result: RunResult) -> list[str]:
@@ -103,25 +67,3 @@ def _short(formula) -> str:
 
     shown = show_formula(formula)
     return shown if len(shown) <= 120 else shown[:117] + "..."
-
-
-def json_report(result: RunResult, solver_name: str) -> dict:
-    dom = result.domain
-    enc = result.encoding
-    data = {
-        "files": dom.files,
-        "count": result.count,
-        "exhausted": result.exhausted,
-        "variables": enc.num_vars,
-        "clauses": len(enc.clauses),
-        "solver": solver_name,
-        "models": [m.to_json() for m in result.models],
-        "timings": {
-            "encoding_s": round(result.encode_seconds, 6),
-            "solving_s": round(result.solve_seconds, 6),
-            "total_s": round(result.encode_seconds + result.solve_seconds, 6),
-        },
-    }
-    if result.count == 0:
-        data["unsat_core"] = [describe_origin(result, o) for o in result.core]
-    return data

@@ -1,7 +1,10 @@
-"""Reports of verification results: HTML, SARIF and the shared JSON schema.
+"""Reports of results, one module per output format: `text`, `json`, `html`, `sarif`.
 
-`seecer.report.view` reads the result of `verify`, `sequence` or `dec` into one
-neutral view; `html`, `sarif` and `shared_json` write it out.
+Each format module has one function per kind of result (`dec`, `sequence`,
+`plan`, `check`, ...) and a `render(out)` that the CLI calls, found by the
+format's name in `seecer.report.formats`. `seecer.report.view` reads the result
+of `verify`, `sequence` or `dec` into one neutral view, which `html` and `sarif`
+write out.
 
 On top of the layers: it may import `seecer.verify`, `seecer.dec` and everything below
 them, nothing from `seecer.api` or `seecer.cli`; nothing below imports it

@@ -84,3 +84,9 @@ def write_html(view: ReportView, target: str, stdout: Any = None) -> None:
         return
     with open(target, "w", encoding="utf-8") as fh:
         fh.write(text)
+
+
+def render(out: Any) -> str | None:
+    """The HTML document of a command's output (`seecer.report.formats.Output`);
+    None for an output without a report view (an error, an inconsistency)."""
+    return None if out.make_view is None else render_html(out.view())

@@ -17,6 +17,7 @@ no results.
 
 from __future__ import annotations
 
+import json
 import os
 from pathlib import Path
 from typing import Any
@@ -149,3 +150,11 @@ def sarif_log(view: ReportView, exit_code: int) -> dict:
     if view.files:
         run["artifacts"] = [{"location": {"uri": _uri(f)}} for f in view.files]
     return {"$schema": SCHEMA_URI, "version": "2.1.0", "runs": [run]}
+
+
+def render(out: Any) -> str | None:
+    """What `--format sarif` prints for a command's output (`seecer.report.formats.Output`):
+    the log, indented, and a newline; None for an output without a report view."""
+    if out.make_view is None:
+        return None
+    return json.dumps(sarif_log(out.view(), out.exit_code), indent=2) + "\n"

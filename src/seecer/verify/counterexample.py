@@ -61,21 +61,6 @@ class Violation:
         inst = self.instance_text()
         return f"{self.property} ({self.kind}) fails{where}" + (f" with {inst}" if inst else "")
 
-    def to_json(self) -> dict:
-        data = {
-            "property": self.property,
-            "kind": self.kind,
-            "instance": {k: _json_value(v) for k, v in self.instance.items()},
-            "time": self.time,
-        }
-        if self.detail:
-            data["detail"] = self.detail
-        return data
-
-
-def _json_value(v: ir.Value) -> str | int:
-    return v if isinstance(v, (int, str)) else format_value(v)
-
 
 def find_instance(
     dom: Domain, grounder: Grounder, prop: Sentence, true: set[int], horizon: int
@@ -152,12 +137,3 @@ class Counterexample:
     def listing(self) -> list[str]:
         """The timeline in the DEC reasoner's format (state at 0, then -F/+F and events)."""
         return listing_lines(self.model, timediff=True, showpred=False)
-
-    def to_json(self) -> dict:
-        return {
-            "violations": [v.to_json() for v in self.violations],
-            "initial_state": self.initial_state(),
-            "states": self.states(),
-            "changes": self.changes(),
-            "happens": self.happens(),
-        }

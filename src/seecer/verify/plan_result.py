@@ -89,13 +89,6 @@ class PlanCounterexample:
     # action to its plan line; several for the performs of one `cpl:par`).
     action_spans: dict[int, list[Any]] = field(default_factory=dict)
 
-    def to_json(self) -> dict:
-        data = self.counterexample.to_json()
-        data["inputs"] = self.inputs
-        data["path"] = [p.to_json() for p in self.path]
-        data["actions"] = {str(t): a for t, a in sorted(self.actions.items())}
-        return data
-
 
 @dataclass
 class PlanResult:

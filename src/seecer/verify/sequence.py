@@ -67,9 +67,6 @@ class Action:
     def shown(self) -> str:
         return ir.format_value(self.event)
 
-    def to_json(self) -> dict:
-        return {"index": self.index, "time": self.time, "text": self.text, "event": self.shown}
-
 
 @dataclass
 class PropertyStatus:
@@ -78,15 +75,6 @@ class PropertyStatus:
     span: st.Span
     status: str  # "holds", "fails", "unknown"
     counterexample: int | None = None  # index into SequenceResult.counterexamples
-
-    def to_json(self) -> dict:
-        return {
-            "name": self.name,
-            "kind": self.kind,
-            "location": str(self.span),
-            "status": self.status,
-            "counterexample": self.counterexample,
-        }
 
 
 @dataclass
@@ -141,17 +129,6 @@ class InconsistentSequence(SeecerError):
         if not self.prefix:
             return None
         return self.prefix - 1
-
-    def to_json(self) -> dict:
-        return {
-            "verdict": "inconsistent",
-            "error": str(self),
-            "prefix": self.prefix,
-            "time": self.time,
-            "core": self.core,
-            "warnings": self.warnings,
-            "actions": [a.to_json() for a in self.actions],
-        }
 
 
 # ------------------------------------------------------------------ actions
