@@ -88,3 +88,38 @@ def test_type_errors_print_lisp_values(tmp_path: Path, capsys) -> None:
     out = captured.out + captured.err
     assert f"{plan}:2:12: +: not a number: :HALL-SHELF" in out
     assert "Keyword(" not in out and "Span(" not in out
+
+
+def test_only_naming_no_property_is_a_warning(capsys) -> None:
+    """`verify --only` with a name of no property: a warning naming the properties and
+    the built-ins; the run goes on (the other names, or every property) and the exit
+    code is the verdict's."""
+    plan, env = str(VAC / "vacuum_mutant_blind.lisp"), str(VAC / "vacuum_plan.e")
+    has = (
+        "(the environment has: AllClean, NoCleanWhenClean; built-in: NoRuntimeError, "
+        "NoUncaughtFailure)"
+    )
+    code = main(["verify", plan, "--env", env, "--only", "Typo"])
+    out, err = capsys.readouterr()
+    assert code == 1
+    assert f"warning: --only: no property named 'Typo' {has}; checking every property" in err
+    assert out.startswith("Unsafe: a property can fail: NoCleanWhenClean\n")
+    code = main(["verify", plan, "--env", env, "--only", "Typo", "--only", "Oops"])
+    assert "no properties named 'Typo', 'Oops'" in capsys.readouterr().err
+    safe = str(VAC / "vacuum.lisp")
+    code = main(["verify", safe, "--env", env, "--only", "Typo", "--only", "NoRuntimeError"])
+    out, err = capsys.readouterr()
+    assert code == 0
+    assert f"'Typo' {has}; it is ignored" in err
+    assert "properties: NoRuntimeError (built-in)\n" in out
+
+
+def test_only_lint_keeps_known_names() -> None:
+    from seecer.verify.lints import only_lint
+
+    dom = load_domain(str(VAC / "vacuum.e"))
+    assert only_lint(dom, None) == (None, [])
+    assert only_lint(dom, []) == (None, [])
+    assert only_lint(dom, ["AllClean"]) == (["AllClean"], [])
+    kept, warnings = only_lint(dom, ["X", "AllClean", "X"])
+    assert kept == ["AllClean"] and len(warnings) == 1 and "named 'X' (" in warnings[0]

@@ -426,10 +426,22 @@ def test_end_in_safety_property_is_located(tmp_path, capsys):
     assert f"{env}:8:39: 'End' (the last timepoint) may only be used in goal properties" in err
 
 
-def test_unknown_only_name(capsys):
-    code, _, err = run(capsys, "sequence", VACUUM, "Left", "--only", "Nope")
-    assert code == 2
-    assert "no property named 'Nope'" in err and "AllClean, NoCleanWhenClean" in err
+def test_unknown_only_name_is_a_warning(capsys):
+    """A name of no property is a lint (issue 15, item 6): a warning, and the run
+    goes on with every property (never fewer than asked for); the verdict's exit code."""
+    code, out, err = run(capsys, "sequence", VACUUM, "Left", "--only", "Nope")
+    assert code == 1
+    assert err.splitlines()[0] == (
+        "warning: --only: no property named 'Nope' (the environment has: AllClean, "
+        "NoCleanWhenClean); checking every property"
+    )
+    assert "Unsafe: 1 of 2 properties can fail: AllClean" in out
+    actions = ["Left", "Clean", "Right", "Clean"]
+    code, out, err = run(
+        capsys, "sequence", VACUUM, *actions, "--only", "Nope", "--only", "AllClean"
+    )
+    assert "'Nope' (the environment has: AllClean, NoCleanWhenClean); it is ignored" in err
+    assert "  AllClean (goal): holds" in out and "NoCleanWhenClean" not in out
 
 
 def test_no_properties_is_bad_input(tmp_path, capsys):

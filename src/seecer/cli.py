@@ -65,10 +65,9 @@ def _sequence(args: argparse.Namespace) -> int:
 
     actions, lines = _actions(args)
     dom = load_domain(args.file, args.include)
+    only = _only(args.only, dom)
     try:
-        result = verify_sequence(
-            dom, actions, only=args.only, solver=args.solver, timeout=args.timeout
-        )
+        result = verify_sequence(dom, actions, only=only, solver=args.solver, timeout=args.timeout)
     except InconsistentSequence as exc:
         for note in exc.warnings:
             print(note, file=sys.stderr)
@@ -169,7 +168,7 @@ def _jobs(jobs: int, backend: str) -> int:
 def _verify(args: argparse.Namespace) -> int:
     from seecer.dec.reasoner import load_domain
     from seecer.verify.binding import Binding
-    from seecer.verify.plan import PlanOptions, PlanVerifier
+    from seecer.verify.plan import BUILTINS, PlanOptions, PlanVerifier
 
     started = time.perf_counter()
     inputs: dict[str, str] = {}
@@ -196,7 +195,7 @@ def _verify(args: argparse.Namespace) -> int:
         started=started,
         entry=entry,
         inputs=inputs,
-        only=args.only or None,
+        only=_only(args.only, dom, BUILTINS),
         all=args.all,
         # --cluster merges its tasks as --first does (every-property search is the fork pool's)
         first=args.first or (spec is not None and not args.all),
@@ -244,6 +243,16 @@ def _verify(args: argparse.Namespace) -> int:
     view = lambda: _views().from_plan(result, args.plan[0], args.env)  # noqa: E731
     _emit(args, _output("plan", result, code, make_view=view))
     return code
+
+
+def _only(only: list[str] | None, dom, builtins=()) -> list[str] | None:
+    """The `--only` names to check; a name of no property is a warning (stderr)."""
+    from seecer.verify.lints import only_lint
+
+    kept, warnings = only_lint(dom, only, builtins)
+    for warning in warnings:
+        print(warning, file=sys.stderr)
+    return kept
 
 
 def _lint(plan_path: str, dom, binding) -> None:

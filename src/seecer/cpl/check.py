@@ -32,7 +32,7 @@ def check_plan(
     strict: bool = False,
 ) -> tuple[Loaded, bool]:
     """Run `seecer check`: the loaded files and whether the code is supported (the
-    reports are `seecer.report.text.check` and `seecer.report.json.check`)."""
+    report package writes them: `report.text.check`, `report.json.check`)."""
     loaded = load_plan_files(paths, features, entry, strict)
     known = loaded.entry in loaded.program.functions or loaded.entry in loaded.failed
     if entry is not None and not known:

@@ -1,5 +1,5 @@
 """What the reports of a reasoner run say about it: the files' sizes, the model
-listings, why there is no model (the text and JSON reports are `seecer.report`'s)."""
+listings, why there is no model (the report package writes the text and JSON reports)."""
 
 from __future__ import annotations
 

@@ -11,12 +11,15 @@ stderr as `file:line:col: warning: ...` before it runs the plan.
   `Going(robotpose)`), which usually means a misspelt key or a missing binding.
   A binding lists the properties an event deliberately leaves out under
   `[events.NAME] ignore = [...]`.
+- A name given to `--only` that names no property (of the environment, nor a
+  built-in one of plans): it is dropped; when no name is left, every property is
+  checked (never fewer than asked for, so no verdict becomes Safe by a typo).
 """
 
 from __future__ import annotations
 
 import difflib
-from collections.abc import Iterable, Iterator
+from collections.abc import Iterable, Iterator, Sequence
 
 from seecer.cpl.forms import Form, Keyword, SList, Symbol, head_name
 from seecer.dec.domain import Domain
@@ -102,3 +105,28 @@ def lint_plan(forms: Iterable[Form], dom: Domain, binding: Binding) -> list[str]
             if isinstance(sym, Symbol) and (sym.package or "").upper() == "DESIG":
                 out.extend(_designator_lints(mapper, f))
     return list(dict.fromkeys(out))
+
+
+def only_lint(
+    dom: Domain, only: Sequence[str] | None, builtins: Iterable[str] = ()
+) -> tuple[list[str] | None, list[str]]:
+    """The `--only` names to check and the warnings for those that name no property
+    of `dom` nor a built-in one; None (every property) when no name is left."""
+    if not only:
+        return None, []
+    builtins = list(builtins)
+    props = sorted({p.name for p in dom.properties if p.name})
+    known = set(props) | set(builtins)
+    unknown = [n for n in dict.fromkeys(only) if n not in known]
+    if not unknown:
+        return list(only), []
+    kept = [n for n in only if n in known]
+    plural = "properties" if len(unknown) > 1 else "property"
+    has = f"the environment has: {', '.join(props)}" if props else "the environment has none"
+    if builtins:
+        has += f"; built-in: {', '.join(builtins)}"
+    what = ("it is" if len(unknown) == 1 else "they are") + " ignored"
+    if not kept:
+        what = "checking every property"
+    names = ", ".join(repr(n) for n in unknown)
+    return kept or None, [f"warning: --only: no {plural} named {names} ({has}); {what}"]
