@@ -159,3 +159,34 @@ def test_report_in_the_browser(browser, case: str, tmp_path: Path) -> None:
     assert non_white(shot) > 500, "the grid is drawn"
     page.close()
     assert errors == []
+
+
+def test_merged_decision_in_the_browser(browser, tmp_path: Path) -> None:
+    """A merged branch is listed in the path panel with the side the model took, and
+    its link highlights the plan line, which says the same."""
+    import seecer
+    from seecer.report.html import write_html
+    from seecer.report.view import from_plan
+    from seecer.verify.plan_result import MergedStep
+
+    plan, env = CASES["vacuum"][:2]
+    result = seecer.verify_plan(plan, env, only=["AllClean"]).result
+    source = "(when (exe:perform (desig:a motion (type detect)))"
+    result.counterexamples[0].merged = [MergedStep(str(plan), 6, 3, "branch", "then", source)]
+    html = tmp_path / "merged.html"
+    write_html(from_plan(result, str(plan), str(env)), str(html))
+    page = browser.new_page(viewport={"width": 1200, "height": 900})
+    errors: list[str] = []
+    page.on("pageerror", lambda e: errors.append(str(e)))
+    page.goto(html.as_uri())
+    item = page.locator("#cx1 ul.merged li.merged-branch")
+    assert item.count() == 1
+    assert item.inner_text().startswith(
+        f"merged branch at {plan}:6:3: then (condition true in this model)"
+    )
+    item.locator("a.decision-link").click()
+    line = page.locator(".line.hl")
+    assert line.count() == 1 and line.get_attribute("id") == "cx1-s0-L6"
+    assert "merged: then (condition true in this model)" in line.inner_text()
+    page.close()
+    assert errors == []

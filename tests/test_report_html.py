@@ -187,3 +187,84 @@ def test_sequence_report_shows_every_formula(tmp_path: Path) -> None:
     # The formulas come from the environment, also for a property with no counterexample.
     assert "[room] !HoldsAt(Dirty(room),End)" in text
     assert "HoldsAt(RobotInRoom(room),time) -&gt; HoldsAt(Dirty(room),time)" in text
+
+
+class Text(HTMLParser):
+    """The text of the elements with a class, each as one string."""
+
+    def __init__(self, cls: str) -> None:
+        super().__init__()
+        self.cls, self.depth, self.found = cls, 0, []
+
+    def handle_starttag(self, tag: str, attrs) -> None:
+        classes = (dict(attrs).get("class") or "").split()
+        if self.depth:
+            self.depth += 1
+        elif self.cls in classes:
+            self.depth = 1
+            self.found.append("")
+
+    def handle_endtag(self, tag: str) -> None:
+        if self.depth:
+            self.depth -= 1
+
+    def handle_data(self, data: str) -> None:
+        if self.depth:
+            self.found[-1] += data
+
+
+def texts(html: str, cls: str) -> list[str]:
+    t = Text(cls)
+    t.feed(html)
+    return t.found
+
+
+def merged_report(plan: Path, merged: list) -> str:
+    """The HTML report of the first counterexample of `plan`, with `merged` steps
+    (what the plan search records where it merged a branch or a perform)."""
+    import seecer
+    from seecer.report.html import render_html
+    from seecer.report.view import from_plan
+
+    env = VAC / "vacuum_plan.e"
+    result = seecer.verify_plan(plan, env, only=["AllClean"]).result
+    result.counterexamples[0].merged = merged
+    return render_html(from_plan(result, str(plan), str(env)))
+
+
+def test_merged_decisions_are_shown_with_the_side_the_model_took() -> None:
+    """Issue 15: a branch or a perform merged into one path (no decision of its own)
+    shows, in the path panel and on its plan line, which side held in the model."""
+    from seecer.verify.plan_result import MergedStep
+
+    plan = VAC / "vacuum_mutant_no_second_clean.lisp"
+    source = "(when (exe:perform (desig:a motion (type detect)))"
+    merged = [
+        MergedStep(str(plan), 6, 3, "branch", "then", source),
+        MergedStep(str(plan), 9, 3, "perform", "#<MOTION-DESIGNATOR ((TYPE DETECT))>", "", 4),
+        MergedStep(str(plan), 6, 3, "branch", "else", source),
+    ]
+    text = merged_report(plan, merged)
+    assert texts(text, "merged-branch") == [
+        f"merged branch at {plan}:6:3: then (condition true in this model) {source}",
+        f"merged branch at {plan}:6:3: else (condition false in this model) {source}",
+    ]
+    assert texts(text, "merged-perform") == [
+        f"merged perform at {plan}:9:3: #<MOTION-DESIGNATOR ((TYPE DETECT))> "
+        "(the option performed in this model)"
+    ]
+    p = parse(text)
+    lines = p.find("span", cls="merged")
+    assert [a["data-line"] for a in lines] == ["6", "9"]
+    assert [a["id"] for a in lines] == ["cx1-s0-L6", "cx1-s0-L9"]
+    links = [a["data-target"] for a in p.find("a", cls="decision-link")]
+    assert links[-3:] == ["cx1-s0-L6", "cx1-s0-L9", "cx1-s0-L6"]  # after the decision's
+    on_line = texts(text, "merged-taken")
+    assert "\u2190 merged: then (condition true in this model)" in on_line
+    assert "\u2190 merged: else (condition false in this model)" in on_line
+    assert_self_contained(text)
+
+
+def test_no_merged_decisions_no_merged_panel() -> None:
+    text = merged_report(VAC / "vacuum_mutant_no_second_clean.lisp", [])
+    assert "merged" not in text

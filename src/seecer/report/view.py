@@ -140,11 +140,38 @@ class Decision:
 
 
 @dataclass
+class Merged:
+    """A branch or a symbolic perform the path merged instead of deciding it, with
+    the side that held in the counterexample's model (see `PlanCounterexample.merged`)."""
+
+    file: str
+    line: int
+    column: int
+    kind: str  # branch, perform
+    taken: str  # then/else (a branch), the designator performed (a perform)
+    source: str = ""
+    anchor: str = ""  # the id of its plan line in the report ("" if not shown)
+
+    @property
+    def where(self) -> str:
+        return f"{self.file}:{self.line}:{self.column}"
+
+    @property
+    def shown(self) -> str:
+        """What held in the model: `then (condition true in this model)`."""
+        if self.kind == "branch":
+            truth = {"then": "true", "else": "false"}.get(self.taken)
+            return f"{self.taken} (condition {truth} in this model)" if truth else self.taken
+        return f"{self.taken} (the option performed in this model)"
+
+
+@dataclass
 class SourceLine:
     number: int
     text: str
     decisions: list[Decision] = field(default_factory=list)
     actions: list[Event] = field(default_factory=list)
+    merged: list[Merged] = field(default_factory=list)
 
 
 @dataclass
@@ -164,6 +191,7 @@ class CounterexampleView:
     decisions: list[Decision] = field(default_factory=list)
     inputs: dict[str, str] = field(default_factory=dict)
     sources: list[Source] = field(default_factory=list)
+    merged: list[Merged] = field(default_factory=list)
 
 
 @dataclass
@@ -314,9 +342,12 @@ def _read_lines(path: str) -> list[str]:
 
 
 def sources_of(
-    files: Iterable[str], decisions: list[Decision], events: list[Event]
+    files: Iterable[str],
+    decisions: list[Decision],
+    events: list[Event],
+    merged: Iterable[Merged] = (),
 ) -> list[Source]:
-    """The plan files with the path's decisions and actions on their lines."""
+    """The plan files with the path's decisions, actions and merged branches on their lines."""
     out: list[Source] = []
     seen: set[str] = set()
     for path in files:
@@ -328,12 +359,14 @@ def sources_of(
         if not lines:
             continue
         j = len(out)
-        for item in [*decisions, *events]:
+        for item in [*decisions, *events, *merged]:
             if item.file and os.path.abspath(item.file) == same and 0 < item.line <= len(lines):
                 item.anchor = f"s{j}-L{item.line}"
                 line = lines[item.line - 1]
                 if isinstance(item, Decision):
                     line.decisions.append(item)
+                elif isinstance(item, Merged):
+                    line.merged.append(item)
                 else:
                     line.actions.append(item)
         out.append(Source(path, lines))
@@ -396,7 +429,12 @@ def plan_counterexample(k: int, cx: Any, plan_path: str | None = None) -> Counte
         Decision(i, s.file, s.line, s.column, s.what, s.source) for i, s in enumerate(cx.path, 1)
     ]
     grid = grid_of(c.model, c.violations, getattr(cx, "action_spans", {}))
+    merged = [
+        Merged(m.file, m.line, m.column, m.kind, m.taken, m.source)
+        for m in getattr(cx, "merged", ())
+    ]
     files = [plan_path or ""] + [d.file for d in decisions] + [e.file for e in grid.events]
+    files += [m.file for m in merged]
     return CounterexampleView(
         f"counterexample {k}",
         grid.failures,
@@ -404,7 +442,8 @@ def plan_counterexample(k: int, cx: Any, plan_path: str | None = None) -> Counte
         grid,
         decisions,
         dict(cx.inputs),
-        sources_of(files, decisions, grid.events),
+        sources_of(files, decisions, grid.events, merged),
+        merged,
     )
 
 

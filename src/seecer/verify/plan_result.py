@@ -80,6 +80,27 @@ class PathStep:
 
 
 @dataclass
+class MergedStep:
+    """A branch or a symbolic perform the path merged instead of splitting on it,
+    and which side held in the counterexample's model.
+
+    A branch on a symbolic test whose sides only compute a value is merged into
+    one value (veritesting, `seecer.symex.merge`); a perform of a symbolic
+    designator performs every designator it stands for, each under its condition
+    (`perform_options`). The path has no decision there; the model picks a side:
+    `taken` is `then` or `else` for a `branch` (the truth of the test written on
+    that line), and the designator performed (as Lisp prints it) for a `perform`."""
+
+    file: str
+    line: int
+    column: int
+    kind: str  # "branch" or "perform"
+    taken: str
+    source: str = ""  # the plan line, as for a PathStep
+    time: int | None = None  # a perform: the timepoint of its event
+
+
+@dataclass
 class PlanCounterexample:
     counterexample: Counterexample
     inputs: dict[str, str]
@@ -88,6 +109,9 @@ class PlanCounterexample:
     # Where each timepoint's performs are in the plan (for reports that link an
     # action to its plan line; several for the performs of one `cpl:par`).
     action_spans: dict[int, list[Any]] = field(default_factory=dict)
+    # The branches and performs the path merged, with the side the model took, in
+    # the order the run met them (reports show them with the decisions).
+    merged: list[MergedStep] = field(default_factory=list)
 
 
 @dataclass
