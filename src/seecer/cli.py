@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import functools
 import io
 import json
 import os
@@ -54,7 +55,7 @@ def _dec(args: argparse.Namespace) -> int:
             file=sys.stderr,
         )
     result = run(dom, args.models, solver=args.solver)
-    view = lambda: _views().from_dec(result, args.solver)  # noqa: E731
+    view = functools.partial(_view, "from_dec", result, args.solver)
     _emit(args, _output("dec", result, solver=args.solver, make_view=view))
     return EXIT_OK
 
@@ -76,7 +77,7 @@ def _sequence(args: argparse.Namespace) -> int:
     for note in result.warnings:
         print(note, file=sys.stderr)
     code = result.verdict.exit_code
-    view = lambda: _views().from_sequence(result, lines, dom)  # noqa: E731
+    view = functools.partial(_view, "from_sequence", result, lines, dom)
     _emit(args, _output("sequence", result, code, make_view=view))
     return code
 
@@ -101,10 +102,11 @@ def _actions(args: argparse.Namespace) -> tuple[list[str], dict[int, tuple[str, 
     return actions, lines
 
 
-def _views():
+def _view(builder: str, *args):
+    """The report view of a result (`seecer.report.view.<builder>`), for HTML and SARIF."""
     from seecer.report import view
 
-    return view
+    return getattr(view, builder)(*args)
 
 
 def _output(kind: str, result, exit_code: int = EXIT_OK, **more):
@@ -240,7 +242,7 @@ def _verify(args: argparse.Namespace) -> int:
 
         raise SeecerError(plan_inconsistency_message(result.inconsistency))
     code = result.verdict.exit_code
-    view = lambda: _views().from_plan(result, args.plan[0], args.env)  # noqa: E731
+    view = functools.partial(_view, "from_plan", result, args.plan[0], args.env)
     _emit(args, _output("plan", result, code, make_view=view))
     return code
 
