@@ -80,22 +80,18 @@ def action(a: Any) -> dict:
 
 def property_status(p: Any) -> dict:
     """A property of a sequence result (`PropertyStatus`)."""
-    return _property(p, str(p.span))
-
-
-def property_row(p: Any) -> dict:
-    """A property as the reports show it (`PropertyRow`)."""
-    return _property(p, p.location)
-
-
-def _property(p: Any, location: str) -> dict:
     return {
         "name": p.name,
         "kind": p.kind,
-        "location": location,
+        "location": str(p.span),
         "status": p.status,
         "counterexample": p.counterexample,
     }
+
+
+def property_row(p: Any) -> dict:
+    """A property as the reports show it (`PropertyRow`, whose keys are these)."""
+    return p.to_json()
 
 
 def plan_counterexample(cx: Any) -> dict:

@@ -52,10 +52,14 @@ class PropertyRow:
         return _split_location(self.location)[2]
 
     def to_json(self) -> dict:
-        """The property as the JSON reports list it."""
-        from seecer.report.json import property_row
-
-        return property_row(self)
+        """The property as the JSON reports list it (`seecer.report.json`)."""
+        return {
+            "name": self.name,
+            "kind": self.kind,
+            "location": self.location,
+            "status": self.status,
+            "counterexample": self.counterexample,
+        }
 
 
 @dataclass
