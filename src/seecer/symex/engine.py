@@ -354,6 +354,9 @@ class SymbolicInterpreter(Interpreter):
                 self._spec_failures.extend(failed)
             else:
                 self._settle_failures(failed, "(if ...)", e.span)
+        note = getattr(self.sym_world, "merged_branch", None)
+        if note is not None and not self.speculating:
+            note(e.span, merge.when_true(test))  # for reports: which side a model takes
         return value
 
     def _loop(self, e: c.Loop, env: Env) -> Any:

@@ -97,6 +97,11 @@ def guarded(
     return [(v, cond) for v, cond in out if cond is not FALSE]
 
 
+def when_true(test: Any) -> Expr:
+    """The condition under which a merged branch's symbolic test is true."""
+    return _test_conditions(test)[0]
+
+
 def _test_conditions(value: Any) -> tuple[Expr, Expr, list[tuple[Any, Expr]]]:
     """When a symbolic test value is true, when false, and its failure options."""
     if isinstance(value, SymBool):

@@ -50,6 +50,9 @@ class PathState:
     actions: dict[int, list[tuple[Any, Expr]]] = field(default_factory=dict)  # closed timepoints
     action_spans: dict[int, list[Any]] = field(default_factory=dict)  # the performs' spans
     open_timepoint: OpenTimepoint | None = None
+    # Branches and symbolic performs merged on this path instead of splitting:
+    # (kind "branch" or "perform", span, timepoint or None, [(what, condition)]).
+    merges: list[tuple[str, Any, int | None, list[tuple[str, Expr]]]] = field(default_factory=list)
 
     @property
     def taken(self) -> list[Decision]:

@@ -16,7 +16,7 @@ from seecer.dec.domain import Domain, Sentence
 from seecer.symex.path import PathState, PathStop
 from seecer.symex.search import PathEnd
 from seecer.verify.counterexample import Counterexample, Violation, evaluate, find_instance
-from seecer.verify.path_report import actions_text, inputs_text, path_steps
+from seecer.verify.path_report import actions_text, inputs_text, merged_steps, path_steps
 from seecer.verify.plan_result import PlanCounterexample
 from seecer.verify.slices import SafetySlices
 from seecer.verify.store import SessionStore
@@ -96,6 +96,7 @@ class PropertyChecker:
             path_steps(path.taken),
             actions_text(path, self._holds(true)),
             {t: list(spans) for t, spans in path.action_spans.items() if t in path.actions},
+            merged=merged_steps(path, self._holds(true)),
         )
         self._fail(cx, [v.property for v in violations])
 
@@ -118,6 +119,7 @@ class PropertyChecker:
             inputs_text(path.taken),
             path_steps(path.taken),
             actions_text(path, self._holds(true)),
+            merged=merged_steps(path, self._holds(true)),
         )
         self._fail(cx, [name])
 

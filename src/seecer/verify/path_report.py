@@ -7,7 +7,7 @@ from seecer.dec import ir
 from seecer.symex.path import PathState
 from seecer.symex.search import Decision
 from seecer.symex.values import TRUE
-from seecer.verify.plan_result import PathStep
+from seecer.verify.plan_result import MergedStep, PathStep
 from seecer.verify.store import ScopeReplay, SessionStore
 
 _LINES: dict[str, list[str]] = {}
@@ -45,6 +45,27 @@ def actions_text(path: PathState, holds=None) -> dict[int, list[str]]:
     out = {}
     for t, entries in sorted(path.actions.items()):
         out[t] = [ir.format_value(e) for e, c in entries if c is TRUE or holds is None or holds(c)]
+    return out
+
+
+def merged_steps(path: PathState, holds) -> list[MergedStep]:
+    """The branches and performs the path merged, each with the side that holds in
+    a model (`holds(cond)`)."""
+    out = []
+    for kind, span, time, options in path.merges:
+        taken = next((t for t, c in options if c is TRUE or holds(c)), None)
+        if taken is not None:
+            out.append(
+                MergedStep(
+                    span.file if span else "?",
+                    span.line if span else 0,
+                    span.column if span else 0,
+                    kind,
+                    taken,
+                    source_line(span),
+                    time,
+                )
+            )
     return out
 
 

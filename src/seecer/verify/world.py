@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from typing import Any
 
+from seecer.cpl.values import from_plain, lisp_text
 from seecer.dec.domain import Domain, Sentence
 from seecer.dec.ir import format_value
 from seecer.errors import SeecerError
@@ -18,7 +19,18 @@ from seecer.symex.decide import Brancher
 from seecer.symex.engine import NOT_HANDLED
 from seecer.symex.path import OpenTimepoint, PathState, PathStop
 from seecer.symex.search import Infeasible, PathEnd
-from seecer.symex.values import FALSE, TRUE, Failed, SymBool, SymChoice, atom, conj, disj
+from seecer.symex.values import (
+    FALSE,
+    TRUE,
+    Expr,
+    Failed,
+    SymBool,
+    SymChoice,
+    atom,
+    conj,
+    disj,
+    negation,
+)
 from seecer.verify.binding import Mapper
 from seecer.verify.checks import PropertyChecker
 from seecer.verify.plan_result import Unsupported
@@ -100,7 +112,15 @@ class PlanWorld:
             if not ok:
                 return NOT_HANDLED
         self._pend(step, entries, disj(conds), span)
+        shown = [(lisp_text(from_plain(p)), c) for p, c in options if not isinstance(p, Failed)]
+        path.merges.append(("perform", span, step, shown))
         return self._return_value(step)
+
+    def merged_branch(self, span: Any, when_true: Expr) -> None:
+        """A branch merged into one value (for reports: which side a model takes)."""
+        self._path().merges.append(
+            ("branch", span, None, [("then", when_true), ("else", negation(when_true))])
+        )
 
     def _pend(self, step: int, entries: list[tuple], defined: Any, span) -> None:
         """Add events to the timepoint being built (performs of one PAR share it)."""
