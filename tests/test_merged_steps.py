@@ -43,7 +43,4 @@ def test_the_html_report_shows_the_merged_steps(tmp_path: Path) -> None:
     items = re.findall(
         r'<li class="merged-(\w+)">merged \w+ at <a [^>]*><code>([^<]*)</code>', page
     )
-    assert items == [("branch", f"{plan.name}:1:19"), ("perform", f"{plan.name}:4:5")] or items == [
-        ("branch", f"{plan}:1:19"),
-        ("perform", f"{plan}:4:5"),
-    ], items
+    assert items == [("branch", f"{plan}:1:19"), ("perform", f"{plan}:4:5")]
