@@ -35,7 +35,7 @@ from seecer.cpl.lowering import datum, error, nargs, slist, symbol
 from seecer.cpl.natives import NativeError, as_list, eql
 from seecer.cpl.scope import Scope
 from seecer.cpl.specials import special
-from seecer.cpl.values import CONDITION_PARENTS, Failure, lisp_text
+from seecer.cpl.values import lisp_text
 from seecer.errors import Span
 
 NEXT = "%NEXT-METHODS"
@@ -61,6 +61,10 @@ class Generic:
     span: Span | None = None
     declared: bool = False  # a defgeneric was read
     qualified: Form | None = None  # the first non-standard method qualifier seen
+
+
+def is_nil(form: Form) -> bool:
+    return isinstance(form, Symbol) and form.name == "NIL"
 
 
 def sym(name: str, span: Span) -> Symbol:
@@ -95,7 +99,7 @@ def defclass(ex: ExpansionContext, form: SList) -> list[Form]:
     args = nargs(form, 3, None)
     sp = form.span
     name = symbol(args[0], "a class name").name
-    supers = [symbol(s, "a superclass name").name for s in _items(args[1], "superclasses")]
+    supers = [symbol(s, "a superclass name").name for s in items_of(args[1], "superclasses")]
     slots: dict[str, tuple[str | None, Any]] = {}
     order: list[str] = []
     for s in supers:
@@ -105,19 +109,19 @@ def defclass(ex: ExpansionContext, form: SList) -> list[Form]:
                 slots.setdefault(slot, spec)
     out: list[Form] = []
     accessors: list[tuple[str, str, str]] = []  # (kind, function, slot)
-    for spec in _items(args[2], "slot specifiers"):
-        slot_name, options = _slot(spec)
+    for spec in items_of(args[2], "slot specifiers"):
+        slot_name, options = slot_spec(spec)
         initarg, initform = slots.get(slot_name, (None, None))
         for key, value in options:
             if key == "INITARG":
-                initarg = _keyword(value)
+                initarg = keyword_name(value)
             elif key == "INITFORM":
                 initform = value
             elif key in ("READER", "ACCESSOR", "WRITER"):
                 accessors.append((key, function_name(value), slot_name))
         slots[slot_name] = (initarg, initform)
         order.append(slot_name)
-    cls = LispClass(name, _precedence(ex, name, supers, "STANDARD-OBJECT"), slots)
+    cls = LispClass(name, precedence(ex, name, supers, "STANDARD-OBJECT"), slots)
     ex.lang.classes[name] = cls
     out.append(_constructor(cls, sp))
     obj, value = sym("%OBJ", sp), sym("%VALUE", sp)
@@ -133,19 +137,19 @@ def defclass(ex: ExpansionContext, form: SList) -> list[Form]:
     return out
 
 
-def _items(form: Form, what: str) -> tuple[Form, ...]:
+def items_of(form: Form, what: str) -> tuple[Form, ...]:
     if isinstance(form, Symbol) and form.name == "NIL":
         return ()
     return slist(form, f"a list of {what}").items
 
 
-def _keyword(form: Form) -> str:
+def keyword_name(form: Form) -> str:
     if isinstance(form, Keyword | Symbol):
         return form.name
     raise error(f"expected a keyword, got {show(form)}", form)
 
 
-def _slot(spec: Form) -> tuple[str, list[tuple[str, Form]]]:
+def slot_spec(spec: Form) -> tuple[str, list[tuple[str, Form]]]:
     if isinstance(spec, Symbol):
         return spec.name, []
     items = slist(spec, "a slot specifier").items
@@ -153,10 +157,10 @@ def _slot(spec: Form) -> tuple[str, list[tuple[str, Form]]]:
     rest = items[1:]
     if len(rest) % 2:
         raise error(f"slot options must be :key value pairs in {show(spec)}", spec)
-    return name, [(_keyword(k), v) for k, v in zip(rest[::2], rest[1::2], strict=True)]
+    return name, [(keyword_name(k), v) for k, v in zip(rest[::2], rest[1::2], strict=True)]
 
 
-def _precedence(ex: ExpansionContext, name: str, supers: list[str], root: str) -> tuple[str, ...]:
+def precedence(ex: ExpansionContext, name: str, supers: list[str], root: str) -> tuple[str, ...]:
     walk: list[str] = [name]
     for s in supers:
         parent = ex.lang.classes.get(s)
@@ -213,7 +217,7 @@ def _constructor(cls: LispClass, sp: Span) -> Form:
 def defgeneric(ex: ExpansionContext, form: SList) -> list[Form]:
     args = nargs(form, 2, None)
     name = function_name(args[0])
-    ll = _items(args[1], "parameters")
+    ll = items_of(args[1], "parameters")
     required = 0
     for item in ll:
         if isinstance(item, Symbol) and item.name.startswith("&"):
@@ -249,7 +253,7 @@ def defmethod(ex: ExpansionContext, form: SList) -> list[Form]:
     name = function_name(args[0])
     rest = list(args[1:])
     qualifiers = []
-    while rest and not isinstance(rest[0], SList) and not _nil(rest[0]):
+    while rest and not isinstance(rest[0], SList) and not is_nil(rest[0]):
         qualifiers.append(rest.pop(0))
     if not rest:
         raise error("DEFMETHOD needs a lambda list", form)
@@ -261,11 +265,11 @@ def defmethod(ex: ExpansionContext, form: SList) -> list[Form]:
     if qualifiers:
         # the qualifiers of a method combination of another package (CRAM's
         # `:heuristics 20`): the generic is not modelled
-        required = sum(1 for _ in _required(_items(rest[0], "parameters")))
+        required = sum(1 for _ in _required(items_of(rest[0], "parameters")))
         generic = _generic(ex, name, required, form)
         generic.qualified = generic.qualified or qualifiers[0]
         return []
-    ll = _items(rest[0], "parameters")
+    ll = items_of(rest[0], "parameters")
     body = rest[1:]
     params: list[tuple[Form, Form | None]] = []
     tail: list[Form] = []
@@ -506,196 +510,6 @@ def _call_next(next_methods: Any, args: Any) -> Any:
 register("%METHODS", _methods, 2, 3)
 register("%ALLOCATE-INSTANCE", _allocate, 1, 1, frozenset({0}))
 register("%NEXT-METHOD", _call_next, 2, 2, frozenset({0}))
-
-
-# ---------------------------------------------------------------- defstruct
-
-
-def defstruct(ex: ExpansionContext, form: SList) -> list[Form]:
-    args = nargs(form, 1, None)
-    sp = form.span
-    head = args[0]
-    options: list[Form] = []
-    if isinstance(head, SList):
-        name = symbol(head.items[0], "a structure name").name
-        options = list(head.items[1:])
-    else:
-        name = symbol(head, "a structure name").name
-    conc = f"{name}-"
-    constructors: list[tuple[str, Form | None]] = []
-    default_constructor = True
-    predicate, copier = f"{name}-P", f"COPY-{name}"
-    include: str | None = None
-    for opt in options:
-        key, values = (opt.name, ()) if isinstance(opt, Keyword) else (None, ())
-        if isinstance(opt, SList) and opt.items:
-            key, values = _keyword(opt.items[0]), opt.items[1:]
-        if key == "CONC-NAME":
-            conc = "" if not values or _nil(values[0]) else _string_of(values[0])
-        elif key == "CONSTRUCTOR":
-            if values and _nil(values[0]):
-                default_constructor = False
-            elif values:
-                default_constructor = False
-                constructors.append(
-                    (
-                        symbol(values[0], "a constructor name").name,
-                        values[1] if len(values) > 1 else None,
-                    )
-                )
-        elif key in ("PREDICATE", "COPIER") and values:
-            name_of = "" if _nil(values[0]) else symbol(values[0], "a name").name
-            if key == "PREDICATE":
-                predicate = name_of
-            else:
-                copier = name_of
-        elif key == "INCLUDE" and values:
-            include = symbol(values[0], "a structure name").name
-        elif key not in ("TYPE", "NAMED", "PRINT-FUNCTION", "PRINT-OBJECT", "PREDICATE", "COPIER"):
-            raise error(f"defstruct option {show(opt)} is not supported", opt)
-    if default_constructor:
-        constructors.append((f"MAKE-{name}", None))
-    fields = list(args[1:])
-    if fields and isinstance(fields[0], String):
-        fields.pop(0)
-    slots: dict[str, tuple[str | None, Any]] = {}
-    if include is not None:
-        parent = ex.lang.classes.get(include)
-        if parent is None or not parent.struct:
-            raise error(f"unknown structure {include} in :include", form)
-        slots.update(parent.slots)
-    for f in fields:
-        if isinstance(f, SList):
-            slot = symbol(f.items[0], "a slot name").name
-            slots[slot] = (slot, f.items[1] if len(f.items) > 1 else None)
-        else:
-            slots[symbol(f, "a slot name").name] = (symbol(f, "a slot name").name, None)
-    supers = [include] if include else []
-    cls = LispClass(name, _precedence(ex, name, supers, "STRUCTURE-OBJECT"), slots, struct=True)
-    ex.lang.classes[name] = cls
-    out: list[Form] = []
-    obj, value = sym("%OBJ", sp), sym("%VALUE", sp)
-    cls_form = lst(sym("%CLASS", sp), sym(name, sp), span=sp)
-    for cname, boa in constructors:
-        if boa is None:
-            keys = [
-                lst(sym(s, sp), init or sym("NIL", sp), span=sp) for s, (_, init) in slots.items()
-            ]
-            ll = lst(sym("&KEY", sp), *keys, span=sp)
-        else:
-            ll = boa
-        sets = [
-            lst(
-                sym("%SET-SLOT-VALUE", sp),
-                obj,
-                quoted(sym(s, sp), sp),
-                _boa_value(s, slots[s][1], boa, sp),
-                span=sp,
-            )
-            for s in slots
-        ]
-        alloc = lst(sym("%ALLOCATE-INSTANCE", sp), cls_form, span=sp)
-        body = lst(sym("LET", sp), lst(lst(obj, alloc, span=sp), span=sp), *sets, obj, span=sp)
-        out.append(lst(sym("DEFUN", sp), sym(cname, sp), ll, body, span=sp))
-    for s in slots:
-        accessor = f"{conc}{s}"
-        get = lst(sym("%STRUCT-REF", sp), cls_form, quoted(sym(s, sp), sp), obj, span=sp)
-        out.append(lst(sym("DEFUN", sp), sym(accessor, sp), lst(obj, span=sp), get, span=sp))
-        put = lst(
-            sym("PROGN", sp),
-            get,
-            lst(sym("%SET-SLOT-VALUE", sp), obj, quoted(sym(s, sp), sp), value, span=sp),
-            span=sp,
-        )
-        out.append(
-            lst(
-                sym("DEFUN", sp),
-                sym(setf_name(accessor), sp),
-                lst(value, obj, span=sp),
-                put,
-                span=sp,
-            )
-        )
-    if predicate:
-        test = lst(sym("TYPEP", sp), obj, quoted(sym(name, sp), sp), span=sp)
-        out.append(lst(sym("DEFUN", sp), sym(predicate, sp), lst(obj, span=sp), test, span=sp))
-    if copier:
-        copy = lst(sym("%COPY-INSTANCE", sp), obj, span=sp)
-        out.append(lst(sym("DEFUN", sp), sym(copier, sp), lst(obj, span=sp), copy, span=sp))
-    return out
-
-
-def _boa_value(slot: str, init: Form | None, boa: Form | None, sp: Span) -> Form:
-    if boa is None:
-        return sym(slot, sp)
-    names = {
-        (
-            p.name
-            if isinstance(p, Symbol)
-            else symbol(slist(p, "a parameter").items[0], "a name").name
-        )
-        for p in slist(boa, "a lambda list").items
-        if not (isinstance(p, Symbol) and p.name.startswith("&"))
-    }
-    return sym(slot, sp) if slot in names else (init or sym("NIL", sp))
-
-
-def _nil(form: Form) -> bool:
-    return isinstance(form, Symbol) and form.name == "NIL"
-
-
-def _string_of(form: Form) -> str:
-    if isinstance(form, String):
-        return form.value.upper()
-    if isinstance(form, Symbol | Keyword):
-        return form.name
-    raise error(f"expected a name, got {show(form)}", form)
-
-
-# ---------------------------------------------------------------- define-condition
-
-
-def define_condition(ex: ExpansionContext, form: SList) -> list[Form]:
-    args = nargs(form, 2, None)
-    sp = form.span
-    name = symbol(args[0], "a condition name").name
-    parents = [symbol(p, "a condition type").name for p in _items(args[1], "parent types")]
-    CONDITION_PARENTS[name] = parents[0] if parents else "CONDITION"
-    out: list[Form] = []
-    cond = sym("%COND", sp)
-    for spec in _items(args[2], "slot specifiers") if len(args) > 2 else ():
-        slot, options = _slot(spec)
-        initarg = next((_keyword(v) for k, v in options if k == "INITARG"), None)
-        initform = next((v for k, v in options if k == "INITFORM"), sym("NIL", sp))
-        for key, value in options:
-            if key in ("READER", "ACCESSOR") and initarg is not None:
-                get = lst(sym("%CONDITION-SLOT", sp), cond, Keyword(initarg, sp), initform, span=sp)
-                out.append(
-                    lst(
-                        sym("DEFUN", sp),
-                        sym(function_name(value), sp),
-                        lst(cond, span=sp),
-                        get,
-                        span=sp,
-                    )
-                )
-    return out
-
-
-def _condition_slot(cond: Any, initarg: Any, default: Any = None) -> Any:
-    if not isinstance(cond, Failure):
-        raise NativeError(f"not a condition: {lisp_text(cond)}")
-    items = cond.args
-    for i in range(0, len(items) - 1, 2):
-        if items[i] == initarg:
-            return items[i + 1]
-    return default
-
-
-register("%CONDITION-SLOT", _condition_slot, 2, 3)
-
-
-# ---------------------------------------------------------------- expression forms
 
 
 @special("%CLASS")

@@ -26,6 +26,7 @@ from seecer.cpl import (  # noqa: F401
     places,
     prelude,
     roslisp,
+    structs,
 )
 from seecer.cpl import core as c
 from seecer.cpl.context import ExpansionContext
@@ -106,9 +107,9 @@ def _toplevel(ex: ExpansionContext, form: Form, out: list[Form]) -> None:
     elif name == "DEFMETHOD":
         out.extend(clos.defmethod(ex, form))
     elif name == "DEFSTRUCT":
-        out.extend(clos.defstruct(ex, form))
+        out.extend(structs.defstruct(ex, form))
     elif name == "DEFINE-CONDITION":
-        out.extend(clos.define_condition(ex, form))
+        out.extend(structs.define_condition(ex, form))
     elif name in DEFUNS and len(form.items) > 1 and isinstance(form.items[1], SList):
         # (defun (setf name) (value args...) body)
         renamed = Symbol(clos.function_name(form.items[1]), None, form.items[1].span)
