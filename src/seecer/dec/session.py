@@ -33,6 +33,13 @@ from seecer.dec.encode import BUILTIN_ORIGIN, Encoder, Encoding, state_keys
 from seecer.dec.instantiate import Out
 from seecer.dec.model import DecModel
 from seecer.dec.solve import decode
+from seecer.dec.timing import (
+    fixed_time,
+    horizon_dependent,
+    mentions_time,
+    time_as_data,
+    time_window,
+)
 from seecer.errors import SeecerError
 
 
@@ -42,104 +49,6 @@ class SessionStats:
     solve_seconds: float = 0.0
     solver_calls: int = 0
     layers_built: int = 0
-
-
-def _time_window(f: ir.Formula, dom: Domain) -> tuple[str, int, int] | None:
-    """For a sentence with one top-level time variable v whose every time argument
-    is `v + c`: (v, min c, max c), so an instance of layer L has v in
-    [L - max c, L - min c] (Happens counts one more). None when that does not hold."""
-    tvars: list[str] = []
-    body = f
-    while isinstance(body, ir.FQuant) and body.kind == "forall":
-        tvars.extend(n for n, srt in body.variables if srt == "time")
-        body = body.body
-    if len(tvars) != 1:
-        return None
-    (name,) = tvars
-    offsets: list[int] = []
-
-    def walk(g: ir.Formula) -> bool:
-        if isinstance(g, ir.FAtom):
-            sorts = dom.symbols[g.pred].arg_sorts
-            for a, sort in zip(g.args, sorts, strict=True):
-                if sort != "time":
-                    continue
-                off = ir.time_offset(a, name)
-                if off is None:
-                    return False
-                offsets.append(off + (1 if g.pred == "Happens" else 0))
-            return True
-        if isinstance(g, ir.FNot):
-            return walk(g.operand)
-        if isinstance(g, (ir.FAnd, ir.FOr)):
-            return all(walk(p) for p in g.parts)
-        if isinstance(g, (ir.FImp, ir.FIff)):
-            return walk(g.left) and walk(g.right)
-        if isinstance(g, ir.FQuant):
-            return walk(g.body)
-        return True
-
-    if not walk(body) or not offsets:
-        return None
-    return name, min(offsets), max(offsets)
-
-
-def _time_as_data(dom: Domain) -> bool:
-    """Does a constructor or function take a time argument (so sorts grow with time)?"""
-    return any(
-        sym.kind in ("ctor", "function") and "time" in sym.arg_sorts for sym in dom.symbols.values()
-    )
-
-
-def _fixed_time(f: ir.Formula, dom: Domain) -> int | None:
-    """For a sentence whose every time argument is a constant (no time variable, no
-    `End`): the latest of them, else None. Such a sentence is complete from that
-    layer on, e.g. the facts of an initial state."""
-    times: list[ir.Term] = []
-    for g in ir.subformulas(f):
-        if isinstance(g, ir.FQuant) and any(srt == "time" for _, srt in g.variables):
-            return None
-        if isinstance(g, ir.FAtom):
-            if g.pred == "Happens":
-                return None  # narrative facts take part in the completion of Happens
-            sorts = dom.symbols[g.pred].arg_sorts
-            times.extend(a for a, srt in zip(g.args, sorts, strict=False) if srt == "time")
-    for t in ir.terms_of(f):
-        if isinstance(t, ir.TEnd) or (isinstance(t, ir.TVar) and t.sort == "time"):
-            return None
-        if isinstance(t, (ir.TCtor, ir.TFunc)):
-            sorts = dom.symbols[t.name].arg_sorts
-            times.extend(a for a, srt in zip(t.args, sorts, strict=False) if srt == "time")
-    values = [t.value for t in times if isinstance(t, ir.TConst) and isinstance(t.value, int)]
-    if not times or len(values) != len(times):
-        return None
-    return max(values)
-
-
-def _mentions_time(f: ir.Formula, dom: Domain) -> bool:
-    """Does a formula have any time-sorted argument or quantified time variable?"""
-    for g in ir.subformulas(f):
-        if isinstance(g, ir.FAtom) and "time" in dom.symbols[g.pred].arg_sorts:
-            return True
-        if isinstance(g, ir.FQuant) and any(s == "time" for _, s in g.variables):
-            return True
-    for t in ir.terms_of(f):
-        if isinstance(t, ir.TEnd) or (isinstance(t, ir.TVar) and t.sort == "time"):
-            return True
-        if isinstance(t, (ir.TCtor, ir.TFunc)) and "time" in dom.symbols[t.name].arg_sorts:
-            return True
-    return False
-
-
-def _horizon_dependent(f: ir.Formula) -> bool:
-    """Does a quantifier below the top-level universal prefix range over time, or does
-    the formula mention `End`?"""
-    _, body = ir.strip_forall(f)
-    nested_time = any(
-        isinstance(g, ir.FQuant) and any(s == "time" for _, s in g.variables)
-        for g in ir.subformulas(body)
-    )
-    return nested_time or any(isinstance(t, ir.TEnd) for t in ir.terms_of(f))
 
 
 class Session:
@@ -158,7 +67,7 @@ class Session:
         # Time as data (a fluent or event with a time argument, e.g. AlarmTime(clock,
         # time)) makes the sorts themselves grow with the horizon: such a session is
         # ground again from scratch at each new horizon (sound, not incremental).
-        self.rebuild = _time_as_data(domain)
+        self.rebuild = time_as_data(domain)
         self._log: list[list] = []
         self._replayable: list[bool] = []
         domain.set_range("time", tmin, tmin)
@@ -216,14 +125,14 @@ class Session:
           ground again at every horizon, under that horizon's literal.
         """
         origin = self.enc.register(s)
-        if not _mentions_time(s.formula, self.dom):
+        if not mentions_time(s.formula, self.dom):
             return (s, origin, "static", None)
-        if _horizon_dependent(s.formula):
+        if horizon_dependent(s.formula):
             return (s, origin, "horizon", None)
-        fixed = _fixed_time(s.formula, self.dom)
+        fixed = fixed_time(s.formula, self.dom)
         if fixed is not None and fixed >= self.tmin:
             return (s, origin, "fixed", fixed)
-        window = _time_window(s.formula, self.dom)
+        window = time_window(s.formula, self.dom)
         if window is None:
             return (s, origin, "horizon", None)
         return (s, origin, "layered", window)
