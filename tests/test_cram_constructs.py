@@ -90,10 +90,28 @@ def test_an_unsafe_action_behind_arithmetic_on_an_external_is_never_safe(tmp_pat
     assert (code, data["verdict"]) == (1, "unsafe")
 
 
-def test_a_safe_plan_stays_safe_when_an_external_only_feeds_arithmetic(tmp_path, capsys) -> None:
+def test_arithmetic_on_an_external_rests_on_its_type_so_never_safe(tmp_path, capsys) -> None:
+    """`(1+ ext)` is a run-time error if the external returns no number: seecer does
+    not explore that, so the plan is Unknown with that assumption as the reason, not
+    Safe; bound to a value in `[externals]`, the external is seen and the plan Safe."""
     body = "(let ((n (1+ @))) (go-left) (clean-if-dirty) (go-right) (clean-if-dirty) (list n))"
     assert oracle_unsafe(tmp_path, body, ("0",)) is False
     code, data = verify(tmp_path, capsys, _plan(body, ["(btr:simulate)"]))
+    assert (code, data["verdict"]) == (3, "unknown")
+    assert any(
+        "the value of external btr:simulate is assumed to suit 1+ (a value it rejects would"
+        " be a run-time error there)" in r
+        for r in data["reasons"]
+    ), data["reasons"]
+    binding = tmp_path / "binding.toml"
+    binding.write_text('[externals]\n"btr:simulate" = "0"\n')
+    plan = tmp_path / "bound.lisp"
+    plan.write_text(_plan(body, ["(btr:simulate)"]), encoding="utf-8")
+    code = main(["verify", str(plan), "--env", str(ENV), "--binding", str(binding), "--json"])
+    assert (code, json.loads(capsys.readouterr().out)["verdict"]) == (0, "safe")
+    # a predicate takes any value: no assumption
+    body = "(let ((n (numberp @))) (go-left) (clean-if-dirty) (go-right) (clean-if-dirty) n)"
+    code, data = verify(tmp_path, capsys, _plan(body, ["(btr:simulate)"]), "pred")
     assert (code, data["verdict"]) == (0, "safe")
 
 

@@ -26,7 +26,9 @@ from typing import TYPE_CHECKING
 from seecer.cpl import core as c
 from seecer.cpl.context import ExpansionContext
 from seecer.cpl.forms import Form, Keyword, SList, Symbol, head_name
+from seecer.cpl.lispnatives import register
 from seecer.cpl.lowering import error, nargs, slist
+from seecer.cpl.natives import NATIVES
 from seecer.cpl.reader import read_text
 from seecer.cpl.scope import Scope
 from seecer.cpl.specials import special
@@ -217,7 +219,8 @@ def _with_projected_task_tree(ex: ExpansionContext, form: SList, scope: Scope) -
     best = Symbol("%SEECER-BEST", None, sp)
     bindings = SList(
         tuple(
-            SList((n, _call("NTH", _number(i, sp), best, span=sp)), sp) for i, n in enumerate(names)
+            SList((n, _call("%PICKED-NTH", _number(i, sp), best, span=sp)), sp)
+            for i, n in enumerate(names)
         ),
         sp,
     )
@@ -232,6 +235,12 @@ def _with_projected_task_tree(ex: ExpansionContext, form: SList, scope: Scope) -
         sp,
     )
     return ex.expr(expansion, scope)
+
+
+# The i-th of the parameters a projection's cost function picked: CRAM's cost
+# functions return a list of them (their contract), so on an external's value this
+# is not an assumption about the plan (`seecer.symex.externals.TOTAL`).
+register("%PICKED-NTH", lambda i, best: NATIVES["NTH"](i, best), 2, 2)
 
 
 def _number(i: int, span: Span) -> Form:

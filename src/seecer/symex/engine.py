@@ -379,6 +379,10 @@ class SymbolicInterpreter(Interpreter):
             derived = externals.derive(name, args, self.opaque_calls + 1)
             if derived is not None:  # a pure built-in on an external's value
                 self.opaque_calls += 1
+                assumed = externals.assumed_type(name, derived.source or derived, span)
+                note = getattr(self.sym_world, "assumed", None)
+                if assumed is not None and note is not None:
+                    note(assumed)  # no Safe verdict rests on it
                 return derived
             externals.check_native_args(name, args, span)
             shapes = [self._shapes.of(a) for a in args]

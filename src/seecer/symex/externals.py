@@ -31,7 +31,7 @@ CONSTRUCTORS = frozenset({"LIST", "LIST*", "CONS", "IDENTITY", "VECTOR"})
 #: inside a list argument is passed on; only an argument that is itself opaque matters.
 STRUCTURAL = frozenset(
     {"CAR", "CDR", "FIRST", "SECOND", "THIRD", "REST", "LAST", "NTH", "LENGTH", "REVERSE"}
-    | {"APPEND", "ENDP", "NULL", "LISTP", "CONSP"}
+    | {"APPEND", "ENDP", "NULL", "LISTP", "CONSP", "%PICKED-NTH"}
 )
 #: Pure built-ins that compute a value and call no function given to them: on an
 #: external's value their result is a fresh external value (`derive`), as it may be
@@ -53,6 +53,28 @@ DERIVED = frozenset(
     # changes it); waiting for it ends when it becomes true
     | {"VALUE", "WAIT-FOR", "%FL-AND", "%FL-OR"}
 )
+#: Built-ins of `DERIVED` and `STRUCTURAL` that accept a value of any type: every
+#: other one may reject an external's value (a run-time error where it does).
+TOTAL = frozenset(
+    {"NUMBERP", "INTEGERP", "FLOATP", "REALP", "RATIONALP", "STRINGP", "SYMBOLP", "KEYWORDP"}
+    | {"ATOM", "NOT", "NULL", "LISTP", "CONSP", "EQ", "EQL", "EQUAL", "EQUALP", "TREE-EQUAL"}
+    | {"PRINC-TO-STRING", "PRIN1-TO-STRING", "WRITE-TO-STRING", "VALUE", "WAIT-FOR"}
+    | {"%FL-AND", "%FL-OR"}
+    | {"%PICKED-NTH"}  # a projection's picked parameters: a list by CRAM's contract
+)
+
+
+def assumed_type(name: str, value: Opaque, span: Span | None) -> str | None:
+    """The assumption a derived value rests on: that the external's value suits the
+    built-in `name` (None for a built-in that takes any value)."""
+    if name in TOTAL:
+        return None
+    root = value.name.split(" via ")[0]
+    where = f"{span}: " if span is not None else ""
+    return (
+        f"{where}the value of external {root} is assumed to suit {name.lower()}"
+        " (a value it rejects would be a run-time error there)"
+    )
 
 
 @dataclass(frozen=True)
@@ -62,6 +84,7 @@ class Opaque:
     name: str  # the external, as the plan names it
     span: Span | None = field(default=None, compare=False)
     serial: int = 0  # which call of an external in the run made it
+    source: Opaque | None = field(default=None, compare=False, repr=False)  # derived from
 
     def __str__(self) -> str:
         return f"#<value of external {self.name.lower()}>"
@@ -115,7 +138,7 @@ def derive(name: str, args: list[Any], serial: int) -> Opaque | None:
     if found is None:
         return None
     root = found.name.split(" via ")[0]  # the external the value comes from
-    return Opaque(f"{root} via {name}", found.span, serial)
+    return Opaque(f"{root} via {name}", found.span, serial, found)
 
 
 def check_native_args(name: str, args: list[Any], span: Span | None) -> None:
