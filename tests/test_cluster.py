@@ -113,7 +113,6 @@ def _verifier(plan: Path, env: Path, **opts):
 
     binding = env.parent / "binding.toml"
     bpath = str(binding) if binding.exists() else None
-    opts.setdefault("first", not opts.get("all", False))  # the cluster runs as --first
     options = PlanOptions(**opts)
     dom = load_domain(str(env))
     verifier = PlanVerifier(
@@ -313,10 +312,10 @@ def test_a_worker_killed_during_the_run_changes_nothing(client) -> None:
 
 
 def test_stopping_at_the_first_counterexample_leaves_no_task(client) -> None:
-    """Shelf Filling mutant 2 fails on its 6th path; the tasks after it end."""
+    """Shelf Filling mutant 2 fails on its 6th path (--first); the tasks after it end."""
     plan, env = SUPER / "shelf_filling_mod2.lisp", SUPER / "shelf_filling.e"
-    one = _sequential(plan, env)
-    result, stats = _on_cluster(client, plan, env)
+    one = _sequential(plan, env, first=True)
+    result, stats = _on_cluster(client, plan, env, first=True)
     assert result.verdict is Verdict.UNSAFE and result.paths == 6
     assert not result.exploration.complete  # stopped early, as the sequential search
     assert _answer(result) == _answer(one)
@@ -332,16 +331,22 @@ def _free_port() -> int:
         return s.getsockname()[1]
 
 
-def test_cli_on_a_running_scheduler(client, capsys) -> None:
-    args = [str(VAC / "vacuum_mutant_no_second_clean.lisp"), "--env", str(VAC / "vacuum_plan.e")]
-    assert main(["verify", *args, "--json", "--first"]) == 1  # --cluster runs as --first
+@pytest.mark.parametrize("first", [[], ["--first"]])
+def test_cli_on_a_running_scheduler(client, capsys, first: list[str]) -> None:
+    """The default search (two counterexamples here) and --first, as sequentially."""
+    args = [str(VAC / "vacuum_mutant_inverted.lisp"), "--env", str(VAC / "vacuum_plan.e")]
+    assert main(["verify", *args, "--json", *first]) == 1
     sequential = json.loads(capsys.readouterr().out)
     address = client.scheduler.address
     assert address.startswith("tcp://127.0.0.1:")
-    assert main(["verify", *args, "--json", "--cluster", address]) == 1
+    assert main(["verify", *args, "--json", *first, "--cluster", address]) == 1
     on_cluster = json.loads(capsys.readouterr().out)
-    assert on_cluster["verdict"] == sequential["verdict"] == "unsafe"
-    assert on_cluster["paths"] == sequential["paths"]
+    assert on_cluster["properties"] == sequential["properties"]
+    paths = [cx["path"] for cx in sequential["counterexamples"]]
+    assert [cx["path"] for cx in on_cluster["counterexamples"]] == paths
+    assert len(paths) == (1 if first else 2)
+    assert on_cluster["verdict"] == "unsafe"
+    assert on_cluster["paths"] == sequential["paths"] == (1 if first else 4)
     assert on_cluster["counterexample"]["path"] == sequential["counterexample"]["path"]
     _idle(client)
 

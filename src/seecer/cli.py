@@ -195,8 +195,7 @@ def _verify(args: argparse.Namespace) -> int:
         inputs=inputs,
         only=args.only or None,
         all=args.all,
-        # --cluster merges its tasks as --first does (every-property search is the fork pool's)
-        first=args.first or (spec is not None and not args.all),
+        first=args.first,
         max_steps=args.max_steps,
         max_paths=args.max_paths,
         max_depth=args.max_depth,

@@ -34,7 +34,6 @@ only when no task of it is left on the cluster.
 from __future__ import annotations
 
 import hashlib
-import heapq
 import io
 import logging
 import os
@@ -58,7 +57,7 @@ from seecer.verify import parallel
 DEFAULT_SPLIT_AFTER = 1.0  # seconds a task runs before it hands its siblings back
 DEFAULT_CONNECT_TIMEOUT = 10.0
 _POLL_EVERY = 0.2  # seconds between a task's looks at the stop point
-_IN_FLIGHT_PER_WORKER = 2  # tasks at the scheduler per worker; the others wait in order
+
 _ALL = "all"  # the stop point that ends every task (an error, an interruption)
 
 
@@ -200,10 +199,7 @@ def job_for(
         files.append((name, Path(name).read_text(encoding="utf-8")))
     # jobs: one process per worker; started: the client's clock, not a worker's (the
     # run's one deadline is kept by the client, see `verify`)
-    # first: tasks are merged as the first-counterexample search (see `verify`)
-    options = replace(
-        options, jobs=1, split_at=None, started=None, first=options.first or not options.all
-    )
+    options = replace(options, jobs=1, split_at=None, started=None)
     digest = hashlib.sha256()
     for part in (os.getcwd(), *plans, env, binding or "", *include, repr(options), repr(reading)):
         digest.update(part.encode() + b"\0")
@@ -322,12 +318,23 @@ class TaskResult:
     part: tuple  # (Exploration, reasons, (solver calls, grounding s, solving s))
     worker: str
     started: float  # wall clock, on the worker
-    seconds: float  # wall time of the task, set-up included
+    seconds: float  # wall time of the task's own search, set-up included (not its waiting)
     setup_seconds: float  # building the verifier (0 when the worker had it)
+    parent: tuple[int, ...] | None = None  # the task that handed this subtree back
 
     @property
     def exploration(self) -> Exploration:
         return self.part[0]
+
+
+@dataclass
+class Subtree:
+    """What a task returns: its own result and those of the subtrees it handed
+    back, all keyed by prefix (each prefix once: nothing is counted twice), and
+    the subtrees the cluster lost (prefix -> why)."""
+
+    results: dict[tuple[int, ...], TaskResult] = field(default_factory=dict)
+    lost: dict[tuple[int, ...], str] = field(default_factory=dict)
 
 
 class _StopPoint:
@@ -353,20 +360,72 @@ class _StopPoint:
         return self.past
 
 
+def task_key(run_id: str, prefix: Sequence[int]) -> str:
+    """The Dask key of the task at `prefix` (a fresh suffix per submission: a
+    parent rerun after its worker died never meets its first run's children)."""
+    return f"seecer-{run_id}-" + (".".join(map(str, prefix)) or "root") + "-" + uuid.uuid4().hex[:6]
+
+
 def run_task(
     job: Job,
     prefix: tuple[int, ...],
+    open_: frozenset[str],
     deadline: float | None,
     split_after: float | None,
-    stop_point: str,
-) -> TaskResult:
-    """A Dask task: explore the subtree at `prefix` with this worker's verifier."""
+    run_id: str,
+    parent: tuple[int, ...] | None = None,
+) -> Subtree:
+    """A Dask task: explore the subtree at `prefix` with this worker's verifier,
+    checking the properties `open_` (a superset of those the sequential search
+    has open there). A task that runs longer than `split_after` seconds hands
+    its untried siblings back to the scheduler from inside the worker: it
+    submits each as a new task (`worker_client`, which secedes this task from
+    the worker's thread pool while it waits, and rejoins after), and returns
+    its own result with theirs."""
     distributed = _distributed()
     worker = distributed.get_worker()
-    variable = distributed.Variable(stop_point, client=distributed.get_client())
+    me = worker.get_current_task()
+    events = distributed.Queue(_events_name(run_id), client=distributed.get_client())
+    try:
+        res, left_open, stops_at = _search(job, prefix, open_, deadline, split_after, run_id)
+        res.parent = parent
+        ex = res.exploration
+        events.put(("done", prefix, ex.paths, stops_at, len(ex.tasks)))
+        out = Subtree({prefix: res})
+        if ex.tasks and _wanted(worker, me):
+            _hand_back(
+                distributed,
+                job,
+                ex,
+                prefix,
+                frozenset(left_open),
+                deadline,
+                split_after,
+                run_id,
+                out,
+            )
+    except Exception:
+        events.put(("failed", prefix))  # the client ends the other tasks
+        raise
+    return out
+
+
+def _search(
+    job: Job,
+    prefix: tuple[int, ...],
+    open_: frozenset[str],
+    deadline: float | None,
+    split_after: float | None,
+    run_id: str,
+) -> tuple[TaskResult, set[str], list[int] | None]:
+    """The task's own search; with the properties still open after it, and the
+    path where it stopped the search (None if it did not)."""
+    distributed = _distributed()
+    variable = distributed.Variable(_stop_name(run_id), client=distributed.get_client())
     started = _time.time()
     verifier, setup = _acquire(job)
     try:
+        verifier.open, verifier._closed = set(open_), False
         t0 = _time.perf_counter()
 
         def hand_back() -> bool:
@@ -377,9 +436,95 @@ def run_task(
             job.options.max_paths, left, _StopPoint(variable, prefix), hand_back=hand_back
         )
         part = parallel.run_in_big_stack(verifier.run_subtree, list(prefix), limits)
+        records = part[0].records
+        stops_at = None
+        if records and verifier.stops(records[-1]):
+            stops_at = [d.chosen for d in records[-1].decisions]
+        left_open = set(verifier.open)
     finally:
         _release(job, verifier)
-    return TaskResult(prefix, part, worker.address, started, _time.time() - started, setup)
+    seconds = _time.time() - started
+    name = distributed.get_worker().address
+    return TaskResult(prefix, part, name, started, seconds, setup), left_open, stops_at
+
+
+def _hand_back(
+    distributed: Any,
+    job: Job,
+    ex: Exploration,
+    prefix: tuple[int, ...],
+    open_: frozenset[str],
+    deadline: float | None,
+    split_after: float | None,
+    run_id: str,
+    out: Subtree,
+) -> None:
+    """Submit the untried siblings as tasks of their own, wait for them outside
+    the worker's thread pool, and add what they return to `out`. The deepest
+    first: they come first in depth-first order (Dask runs higher priorities
+    first). A sibling's error is raised once all have ended."""
+    lost_kinds = _lost_errors(distributed)
+    failure: BaseException | None = None
+    with distributed.worker_client() as client:  # secede() ... rejoin()
+        job_future = distributed.Future(_job_key(run_id), client=client)
+        futures = [
+            (
+                tuple(sub),
+                client.submit(
+                    run_task,
+                    job_future,
+                    tuple(sub),
+                    open_,
+                    deadline,
+                    split_after,
+                    run_id,
+                    prefix,
+                    key=task_key(run_id, sub),
+                    pure=False,
+                    priority=len(sub),
+                ),
+            )
+            for _, sub in ex.tasks
+        ]
+        distributed.wait([f for _, f in futures])
+        for sub, fut in futures:
+            try:
+                part: Subtree = fut.result()
+            except lost_kinds as exc:  # the cluster lost it: Unknown, never Safe
+                out.lost[sub] = f"{type(exc).__name__}: {exc}"
+                continue
+            except Exception as exc:  # noqa: BLE001 - raised once all have ended
+                failure = failure or exc
+                continue
+            finally:
+                fut.release()
+            out.results.update(part.results)
+            out.lost.update(part.lost)
+        job_future.release()
+    if failure is not None:
+        raise failure
+
+
+def _wanted(worker: Any, key: Any) -> bool:
+    """Is this task still wanted (not released by the scheduler, as the orphans
+    of a parent whose worker died are)?"""
+    try:
+        ts = worker.state.tasks.get(key)
+    except Exception:  # noqa: BLE001 - when unsure, hand back
+        return True
+    return ts is None or ts.state not in ("cancelled", "released", "forgotten")
+
+
+def _stop_name(run_id: str) -> str:
+    return f"seecer-stop-{run_id}"
+
+
+def _events_name(run_id: str) -> str:
+    return f"seecer-events-{run_id}"
+
+
+def _job_key(run_id: str) -> str:
+    return f"seecer-job-{run_id}"
 
 
 # ---------------------------------------------------------------- the client
@@ -387,17 +532,21 @@ def run_task(
 
 @dataclass
 class ClusterStats:
-    """What a cluster search did: every task's result (by prefix) and its parent."""
+    """What a cluster search did: every task's result (by prefix), and the lost."""
 
     results: dict[tuple[int, ...], TaskResult] = field(default_factory=dict)
-    parents: dict[tuple[int, ...], tuple[int, ...] | None] = field(default_factory=dict)
     lost: dict[tuple[int, ...], str] = field(default_factory=dict)
     workers: int = 0
     seconds: float = 0.0
+    events: int = 0  # tasks the client heard of while they ran
+
+    @property
+    def parents(self) -> dict[tuple[int, ...], tuple[int, ...] | None]:
+        return {p: r.parent for p, r in self.results.items()}
 
     @property
     def tasks(self) -> int:
-        return len(self.parents)
+        return len(self.results) + len(self.lost)
 
     def task_seconds(self) -> float:
         return sum(r.seconds for r in self.results.values())
@@ -407,11 +556,25 @@ class ClusterStats:
         return sum(r.setup_seconds + r.part[2][1] for r in self.results.values())
 
 
+@dataclass(frozen=True)
+class TaskEvent:
+    """A task ended its own search (told to the client while the run goes on)."""
+
+    prefix: tuple[int, ...]
+    paths: int
+    stops_at: list[int] | None  # the path where it stopped the search
+    handed_back: int  # subtrees it handed back
+
+
 Progress = Callable[[int, int, int], None]  # (paths done, tasks running, workers)
 
 
 class ClusterSearch:
     """A `PlanVerifier.explorer` that runs the search on a Dask cluster."""
+
+    # It merges a search that drops a property once it has a counterexample
+    # (`PlanVerifier.merge_open`): the default search, not only --first.
+    merges_open = True
 
     def __init__(
         self,
@@ -419,13 +582,13 @@ class ClusterSearch:
         job: Job,
         split_after: float | None = DEFAULT_SPLIT_AFTER,
         progress: Progress | None = None,
-        on_result: Callable[[TaskResult], None] | None = None,
+        on_result: Callable[[TaskEvent], None] | None = None,
     ) -> None:
         self.client = client
         self.job = job
         self.split_after = split_after
         self.progress = progress
-        self.on_result = on_result  # told of every task's result (tests, benchmarks)
+        self.on_result = on_result  # told of every task that ends (tests, benchmarks)
         self.stats = ClusterStats()
 
     def __call__(
@@ -434,35 +597,117 @@ class ClusterSearch:
         distributed = _distributed()
         start = _time.perf_counter()
         run_id = uuid.uuid4().hex[:12]
-        point_var = distributed.Variable(f"seecer-stop-{run_id}", client=self.client)
+        point_var = distributed.Variable(_stop_name(run_id), client=self.client)
         point_var.set(None)
+        events = distributed.Queue(_events_name(run_id), client=self.client)
         # The job as a task's result, not scattered data: if the worker holding
         # it dies, the scheduler computes it again (from the spec it keeps).
-        job = self.client.submit(_the_job, self.job, key=f"seecer-job-{run_id}", pure=False)
+        job = self.client.submit(_the_job, self.job, key=_job_key(run_id), pure=False)
         deadline = None if limits.timeout is None else _time.time() + limits.timeout
+        everything = frozenset(verifier.open)  # after the initial check: every property
         self.stats = ClusterStats()
         try:
-            self._drive(run_id, job, point_var, deadline, stop)
+            self._drive(run_id, job, everything, point_var, events, deadline)
         except BaseException:
             point_var.set(_ALL)  # interrupted: the running tasks end at their next path
             raise
         finally:
+            self._settle(run_id, point_var)
             job.release()
             self.stats.workers = _workers(self.client)
             self.stats.seconds = _time.perf_counter() - start
+            _close(events, point_var)
+        return self._merge(verifier, limits, stop)
+
+    def _drive(
+        self,
+        run_id: str,
+        job: Any,
+        everything: frozenset[str],
+        point_var: Any,
+        events: Any,
+        deadline: float | None,
+    ) -> None:
+        """Submit the root and wait for it; meanwhile hear of the tasks that end
+        (progress, and the path where the search stops, published to the tasks).
+        The root returns when every task below it has ended."""
+        distributed = _distributed()
+        client, stats = self.client, self.stats
+        args = (job, (), everything, deadline, self.split_after, run_id)
+        root = client.submit(run_task, *args, key=task_key(run_id, ()), pure=False)
+        point: list[int] | None = None  # the first path that stops the search
+        paths = 0
+        last_report = 0.0
+        if self.progress is not None:
+            self.progress(0, 1, _workers(client))
+        while True:
+            done = root.done()
+            try:
+                batch = events.get(batch=True)
+            except Exception:  # noqa: BLE001 - heard later, or not at all: progress only
+                batch = []
+            for event in batch:
+                if event[0] == "failed":
+                    point_var.set(_ALL)
+                    continue
+                _, prefix, n, stops_at, handed = event
+                stats.events += 1
+                paths += n
+                if stops_at is not None and (point is None or stops_at < point):
+                    point = stops_at
+                    point_var.set(point)
+                if self.on_result is not None:
+                    self.on_result(TaskEvent(tuple(prefix), n, stops_at, handed))
+            if done:
+                break
+            now = _time.perf_counter()
+            if self.progress is not None and now - last_report > 0.25:
+                last_report = now
+                self.progress(paths, _running(client, run_id), _workers(client))
+            try:
+                distributed.wait([root], timeout=0.1)
+            except TimeoutError:
+                pass
         try:
-            point_var.delete()
-        except Exception:  # noqa: BLE001 - the scheduler forgets it with the client
-            pass
+            tree: Subtree = root.result()
+        except _lost_errors(distributed) as exc:
+            stats.lost[()] = f"{type(exc).__name__}: {exc}"
+            return
+        finally:
+            root.release()
+        stats.results.update(tree.results)
+        stats.lost.update(tree.lost)
+
+    def _settle(self, run_id: str, point_var: Any) -> None:
+        """End what is left of the run on the cluster (tasks orphaned by a dead
+        worker's parent) and wait until none of its tasks is left there."""
+        point_var.set(_ALL)
+        until = _time.perf_counter() + 60
+        while _time.perf_counter() < until and _ours(self.client, run_id):
+            _time.sleep(0.05)
+
+    def _merge(
+        self, verifier: Any, limits: Limits, stop: Callable[[PathRecord], bool]
+    ) -> Exploration:
+        """The sequential search's exploration from the tasks' parts: in depth-first
+        order, as `--jobs` merges (`merge_open` when the search drops a property
+        once it has a counterexample, else `parallel.merge_tree`)."""
         stats = self.stats
         parts = {p: r.exploration for p, r in stats.results.items()}
-        merged = parallel.merge_tree((), parts, stop)
-        if merged is None:
+        if () not in parts:
             lost = Exploration(
                 complete=False, stop_reason="the cluster lost the search's root task"
             )
             return verifier.adopt(lost, [], limits)
-        exploration, roots = merged
+        if verifier._shrinking():
+            top, pieces, owners = flatten(parts)
+            used: list[int] = []
+            exploration = verifier.merge_open(top, pieces, set(verifier.open), limits, used)
+            roots = list(dict.fromkeys(owners[i] for i in used))
+        else:
+            merged = parallel.merge_tree((), parts, stop)
+            assert merged is not None  # the root is there
+            exploration, roots = merged
         if not exploration.complete and exploration.stop_reason == "a task was not run":
             exploration.stop_reason = "a task was lost on the cluster: " + "; ".join(
                 sorted(set(stats.lost.values()))
@@ -471,93 +716,53 @@ class ClusterSearch:
             exploration.stop_reason = f"timeout after {limits.timeout:g} s"  # not a task's rest
         return verifier.adopt(exploration, [stats.results[r].part for r in roots], limits)
 
-    def _drive(
-        self,
-        run_id: str,
-        job: Any,
-        point_var: Any,
-        deadline: float | None,
-        stop: Callable[[PathRecord], bool],
-    ) -> None:
-        """Submit the root, then the subtrees each result hands back, until no task
-        is left; a task's own error is raised once every task has ended.
 
-        Subtrees handed back wait here and go to the scheduler first in depth-first
-        order, a few per worker at a time: the cluster works near the front of the
-        sequential search, so a search that stops early stops about where the
-        sequential one does (submitting all at once runs them breadth-first, far
-        past a counterexample). Dask still places every task."""
-        distributed = _distributed()
-        client, stats = self.client, self.stats
-        lost_kinds = _lost_errors(distributed)
-        pending = distributed.as_completed()
-        keys: dict[str, tuple[int, ...]] = {}
-        waiting: list[tuple[list[int], tuple[int, ...], tuple[int, ...]]] = []  # a heap
-        point: list[int] | None = None  # the first path that stops the search
-        failure: BaseException | None = None
-        paths = 0
-        last_report = 0.0
-        window = _IN_FLIGHT_PER_WORKER * max(1, _workers(client))
+def flatten(
+    parts: dict[tuple[int, ...], Exploration],
+) -> tuple[Exploration, list[Exploration | None], list[tuple[int, ...]]]:
+    """The tree of tasks as the one split `merge_open` takes: a top with no
+    records whose tasks are the pieces, in depth-first order. A piece is a run
+    of one task's records between the subtrees it handed back (the last piece
+    of a task carries how it ended; the others go on); a subtree not run is a
+    None piece. Also the task each piece comes from."""
+    pieces: list[Exploration | None] = []
+    owners: list[tuple[int, ...]] = []
 
-        def submit(prefix: tuple[int, ...], parent: tuple[int, ...] | None) -> None:
-            key = f"seecer-{run_id}-" + (".".join(map(str, prefix)) or "root")
-            keys[key] = prefix
-            stats.parents[prefix] = parent
-            args = (job, prefix, deadline, self.split_after, point_var.name)
-            pending.add(client.submit(run_task, *args, key=key, pure=False))
+    def walk(prefix: tuple[int, ...]) -> None:
+        ex = parts.get(prefix)
+        if ex is None:
+            pieces.append(None)
+            owners.append(prefix)
+            return
+        piece = Exploration(runs=ex.runs)
+        for _pos, is_task, item in parallel.depth_first_items(ex):
+            if is_task:
+                pieces.append(piece)
+                owners.append(prefix)
+                piece = Exploration()
+                walk(tuple(ex.tasks[item][1]))
+            else:
+                piece.records.append(item)
+        piece.complete, piece.stop_reason = ex.complete, ex.stop_reason
+        piece.interrupted, piece.stopped_at = ex.interrupted, ex.stopped_at
+        pieces.append(piece)
+        owners.append(prefix)
 
-        def fill() -> None:
-            while waiting and pending.count() < window and failure is None:
-                order, prefix, parent = heapq.heappop(waiting)
-                if point is None or order < point:  # after the stop point: never needed
-                    submit(prefix, parent)
-
-        submit((), None)
-        if self.progress is not None:
-            self.progress(0, 1, _workers(client))
-        for fut in pending:
-            prefix = keys[fut.key]
-            try:
-                res: TaskResult = fut.result()
-            except lost_kinds as exc:  # the cluster lost it: Unknown, never Safe
-                stats.lost[prefix] = f"{type(exc).__name__}: {exc}"
-                fill()
-                continue
-            except Exception as exc:  # noqa: BLE001 - raised as --jobs does, once all end
-                if failure is None:
-                    failure = exc
-                    point_var.set(_ALL)
-                continue
-            finally:
-                fut.release()
-            if failure is not None:
-                continue
-            stats.results[prefix] = res
-            if self.on_result is not None:
-                self.on_result(res)
-            ex = res.exploration
-            paths += ex.paths
-            if ex.records and stop(ex.records[-1]):
-                path = [d.chosen for d in ex.records[-1].decisions]
-                if point is None or path < point:
-                    point = path
-                    point_var.set(point)
-            for _, sub in ex.tasks:
-                heapq.heappush(waiting, (list(sub), tuple(sub), prefix))
-            now = _time.perf_counter()
-            if now - last_report > 0.25:
-                last_report = now
-                workers = _workers(client)
-                window = _IN_FLIGHT_PER_WORKER * max(1, workers)
-                if self.progress is not None:
-                    self.progress(paths, _running(client, keys), workers)
-            fill()
-        if failure is not None:
-            raise failure
+    walk(())
+    top = Exploration(tasks=[(0, list(o)) for o in owners])
+    return top, pieces, owners
 
 
 def _the_job(job: Job) -> Job:
     return job
+
+
+def _close(events: Any, point_var: Any) -> None:
+    for thing in (point_var.delete, events.close):
+        try:
+            thing()
+        except Exception:  # noqa: BLE001 - the scheduler forgets them with the client
+            pass
 
 
 def _lost_errors(distributed: Any) -> tuple[type[BaseException], ...]:
@@ -580,9 +785,23 @@ def _lost_errors(distributed: Any) -> tuple[type[BaseException], ...]:
     return tuple(kinds)
 
 
-def _running(client: Any, keys: dict[str, tuple[int, ...]]) -> int:
+def _ours(client: Any, run_id: str) -> bool:
+    """Is a task of this run still on the scheduler?"""
+    mark = f"seecer-{run_id}-"
     try:
-        return sum(1 for ks in client.processing().values() for k in ks if k in keys)
+        return bool(
+            client.run_on_scheduler(
+                lambda dask_scheduler: any(str(k).startswith(mark) for k in dask_scheduler.tasks)
+            )
+        )
+    except Exception:  # noqa: BLE001 - cannot tell: do not wait
+        return False
+
+
+def _running(client: Any, run_id: str) -> int:
+    mark = f"seecer-{run_id}-"
+    try:
+        return sum(1 for ks in client.processing().values() for k in ks if str(k).startswith(mark))
     except Exception:  # noqa: BLE001 - progress only
         return 0
 

@@ -192,8 +192,8 @@ class PlanVerifier:
             cut.stop_reason = "stopped at a safety violation at timepoint 0, before any action"
             return self._result(cut, start)
         if self.explorer is not None:
-            # an outside explorer (--cluster) merges its tasks as --first does
-            if not self.options.all:
+            # an outside explorer (--cluster) that cannot merge open properties merges as --first
+            if not self.options.all and not getattr(self.explorer, "merges_open", False):
                 self.options = replace(self.options, first=True)
                 self.open.shrinking = False
             exploration = self.explorer(self, limits, self.stops)
