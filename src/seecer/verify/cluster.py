@@ -51,13 +51,14 @@ from typing import Any
 
 from seecer.dec.loader import FOUNDATIONS_DIR
 from seecer.errors import SeecerError
-from seecer.symex.search import Exploration, Limits, PathRecord
+from seecer.symex.search import Exploration, Limits, PathEnd, PathRecord
 from seecer.verify import parallel
 
 DEFAULT_SPLIT_AFTER = 1.0  # seconds a task runs before it hands its siblings back
 DEFAULT_CONNECT_TIMEOUT = 10.0
 _POLL_EVERY = 0.2  # seconds between a task's looks at the stop point
 
+_MAX_RERUNS = 64  # subtrees searched again (see _first_mismatch); then the client finishes
 _ALL = "all"  # the stop point that ends every task (an error, an interruption)
 
 
@@ -390,7 +391,7 @@ def run_task(
         res, left_open, stops_at = _search(job, prefix, open_, deadline, split_after, run_id)
         res.parent = parent
         ex = res.exploration
-        events.put(("done", prefix, ex.paths, stops_at, len(ex.tasks)))
+        events.put(("done", prefix, ex.paths, stops_at, len(ex.tasks), _violations(ex)))
         out = Subtree({prefix: res})
         if ex.tasks and _wanted(worker, me):
             _hand_back(
@@ -425,7 +426,7 @@ def _search(
     started = _time.time()
     verifier, setup = _acquire(job)
     try:
-        verifier.open, verifier._closed = set(open_), False
+        verifier.open, verifier._closed = set(open_) - _failed_before(run_id, prefix), False
         t0 = _time.perf_counter()
 
         def hand_back() -> bool:
@@ -435,7 +436,10 @@ def _search(
         limits = Limits(
             job.options.max_paths, left, _StopPoint(variable, prefix), hand_back=hand_back
         )
-        part = parallel.run_in_big_stack(verifier.run_subtree, list(prefix), limits)
+        if verifier.open or job.options.first or job.options.all:
+            part = parallel.run_in_big_stack(verifier.run_subtree, list(prefix), limits)
+        else:  # every property fails before it: the sequential search stops before it
+            part = (Exploration(complete=False, stop_reason="not needed"), [], (0, 0.0, 0.0))
         records = part[0].records
         stops_at = None
         if records and verifier.stops(records[-1]):
@@ -505,6 +509,31 @@ def _hand_back(
         raise failure
 
 
+def _violations(ex: Exploration) -> list[tuple[list[str], list[int]]]:
+    """The properties each violated path of `ex` violates, with the path."""
+    out = []
+    for r in ex.records:
+        if r.end is PathEnd.VIOLATED:
+            names = sorted({v.property for v in r.detail.counterexample.violations})
+            out.append((names, [d.chosen for d in r.decisions]))
+    return out
+
+
+def _failed_before(run_id: str, prefix: tuple[int, ...]) -> set[str]:
+    """The properties known to fail on a path before the subtree at `prefix` in
+    depth-first order: the sequential search has dropped them there, so the
+    task need not check them (what it checks stays a superset of the
+    sequential search's open properties, as `merge_open` needs)."""
+    distributed = _distributed()
+    try:
+        failed = distributed.Variable(_failed_name(run_id), client=distributed.get_client()).get(
+            timeout=5
+        )
+    except Exception:  # noqa: BLE001 - not known: check them all
+        return set()
+    return {name for name, path in (failed or {}).items() if path < list(prefix)}
+
+
 def _wanted(worker: Any, key: Any) -> bool:
     """Is this task still wanted (not released by the scheduler, as the orphans
     of a parent whose worker died are)?"""
@@ -517,6 +546,10 @@ def _wanted(worker: Any, key: Any) -> bool:
 
 def _stop_name(run_id: str) -> str:
     return f"seecer-stop-{run_id}"
+
+
+def _failed_name(run_id: str) -> str:
+    return f"seecer-failed-{run_id}"
 
 
 def _events_name(run_id: str) -> str:
@@ -539,6 +572,8 @@ class ClusterStats:
     workers: int = 0
     seconds: float = 0.0
     events: int = 0  # tasks the client heard of while they ran
+    reruns: int = 0  # subtrees searched again with the sequential search's properties
+    merge_seconds: float = 0.0  # merging on the client (with any search it finishes)
 
     @property
     def parents(self) -> dict[tuple[int, ...], tuple[int, ...] | None]:
@@ -569,6 +604,60 @@ class TaskEvent:
 Progress = Callable[[int, int, int], None]  # (paths done, tasks running, workers)
 
 
+@dataclass
+class _Run:
+    """One search on the cluster: its names there, and what the client knows."""
+
+    id: str
+    job: Any = None  # the future of the job
+    point_var: Any = None  # the path where the search stops, for the tasks
+    failed_var: Any = None  # property -> the first path known to violate it
+    events: Any = None  # the queue of the tasks' events
+    deadline: float | None = None
+    point: list[int] | None = None
+    failed: dict[str, list[int]] = field(default_factory=dict)
+    paths: int = 0
+    everything: frozenset[str] = frozenset()  # the properties checked
+    shrinking: bool = False  # a property is dropped once it has a counterexample
+
+
+def _first_mismatch(
+    stats: ClusterStats, everything: frozenset[str]
+) -> tuple[tuple[int, ...], frozenset[str], tuple[int, ...] | None] | None:
+    """The first task, in depth-first order, with a path that the sequential
+    search would have followed further: the task stopped it at a violation of
+    properties only that the sequential search had dropped by then (another
+    task, running at the same time, found them first). `merge_open` would
+    finish the search from that path in the client, alone; instead the task's
+    subtree is searched again on the cluster with the properties the
+    sequential search has open where it begins (now known exactly). Its prefix,
+    those properties and its parent; None when there is no such task (or the
+    search ends before one)."""
+    parts = {p: r.exploration for p, r in stats.results.items()}
+    if () not in parts:
+        return None
+    _top, pieces, owners = flatten(parts)
+    open_ = set(everything)
+    at_start: dict[tuple[int, ...], frozenset[str]] = {}
+    for piece, owner in zip(pieces, owners, strict=True):
+        at_start.setdefault(owner, frozenset(open_))
+        if piece is None:
+            return None
+        for r in piece.records:
+            if r.end is PathEnd.INCONSISTENT:
+                return None
+            if r.end is PathEnd.VIOLATED:
+                names = {v.property for v in r.detail.counterexample.violations}
+                if not names & open_:
+                    return owner, at_start[owner], stats.results[owner].parent
+                open_ -= names
+                if not open_:
+                    return None
+        if not piece.complete:
+            return None
+    return None
+
+
 class ClusterSearch:
     """A `PlanVerifier.explorer` that runs the search on a Dask cluster."""
 
@@ -596,87 +685,116 @@ class ClusterSearch:
     ) -> Exploration:
         distributed = _distributed()
         start = _time.perf_counter()
-        run_id = uuid.uuid4().hex[:12]
-        point_var = distributed.Variable(_stop_name(run_id), client=self.client)
-        point_var.set(None)
-        events = distributed.Queue(_events_name(run_id), client=self.client)
+        run = _Run(uuid.uuid4().hex[:12])
+        run.point_var = distributed.Variable(_stop_name(run.id), client=self.client)
+        run.point_var.set(None)
+        run.failed_var = distributed.Variable(_failed_name(run.id), client=self.client)
+        run.failed_var.set({})
+        run.events = distributed.Queue(_events_name(run.id), client=self.client)
         # The job as a task's result, not scattered data: if the worker holding
         # it dies, the scheduler computes it again (from the spec it keeps).
-        job = self.client.submit(_the_job, self.job, key=_job_key(run_id), pure=False)
-        deadline = None if limits.timeout is None else _time.time() + limits.timeout
+        run.job = self.client.submit(_the_job, self.job, key=_job_key(run.id), pure=False)
+        run.deadline = None if limits.timeout is None else _time.time() + limits.timeout
         everything = frozenset(verifier.open)  # after the initial check: every property
+        run.everything, run.shrinking = everything, verifier._shrinking()
         self.stats = ClusterStats()
         try:
-            self._drive(run_id, job, everything, point_var, events, deadline)
+            self._drive(run, (), everything, None)
+            while verifier._shrinking() and self.stats.reruns < _MAX_RERUNS:
+                again = _first_mismatch(self.stats, everything)
+                if again is None:
+                    break
+                self.stats.reruns += 1
+                self._drive(run, *again)
         except BaseException:
-            point_var.set(_ALL)  # interrupted: the running tasks end at their next path
+            run.point_var.set(_ALL)  # interrupted: the running tasks end at their next path
             raise
         finally:
-            self._settle(run_id, point_var)
-            job.release()
+            self._settle(run.id, run.point_var)
+            run.job.release()
             self.stats.workers = _workers(self.client)
             self.stats.seconds = _time.perf_counter() - start
-            _close(events, point_var)
-        return self._merge(verifier, limits, stop)
+            _close(run.events, run.point_var, run.failed_var)
+        t0 = _time.perf_counter()
+        merged = self._merge(verifier, limits, stop)
+        self.stats.merge_seconds = _time.perf_counter() - t0
+        return merged
 
     def _drive(
         self,
-        run_id: str,
-        job: Any,
-        everything: frozenset[str],
-        point_var: Any,
-        events: Any,
-        deadline: float | None,
+        run: _Run,
+        prefix: tuple[int, ...],
+        open_: frozenset[str],
+        parent: tuple[int, ...] | None,
     ) -> None:
-        """Submit the root and wait for it; meanwhile hear of the tasks that end
-        (progress, and the path where the search stops, published to the tasks).
-        The root returns when every task below it has ended."""
+        """Submit the task at `prefix` and wait for it; meanwhile hear of the tasks
+        that end (progress; the path where the search stops and the properties
+        that fail, published to the tasks). It returns when every task below it
+        has ended; its results replace those of the subtree at `prefix`."""
         distributed = _distributed()
         client, stats = self.client, self.stats
-        args = (job, (), everything, deadline, self.split_after, run_id)
-        root = client.submit(run_task, *args, key=task_key(run_id, ()), pure=False)
-        point: list[int] | None = None  # the first path that stops the search
-        paths = 0
+        args = (run.job, prefix, open_, run.deadline, self.split_after, run.id, parent)
+        task = client.submit(run_task, *args, key=task_key(run.id, prefix), pure=False)
         last_report = 0.0
         if self.progress is not None:
-            self.progress(0, 1, _workers(client))
+            self.progress(run.paths, 1, _workers(client))
         while True:
-            done = root.done()
+            done = task.done()
             try:
-                batch = events.get(batch=True)
+                batch = run.events.get(batch=True)
             except Exception:  # noqa: BLE001 - heard later, or not at all: progress only
                 batch = []
             for event in batch:
-                if event[0] == "failed":
-                    point_var.set(_ALL)
-                    continue
-                _, prefix, n, stops_at, handed = event
-                stats.events += 1
-                paths += n
-                if stops_at is not None and (point is None or stops_at < point):
-                    point = stops_at
-                    point_var.set(point)
-                if self.on_result is not None:
-                    self.on_result(TaskEvent(tuple(prefix), n, stops_at, handed))
+                self._hear(run, event)
             if done:
                 break
             now = _time.perf_counter()
             if self.progress is not None and now - last_report > 0.25:
                 last_report = now
-                self.progress(paths, _running(client, run_id), _workers(client))
+                self.progress(run.paths, _running(client, run.id), _workers(client))
             try:
-                distributed.wait([root], timeout=0.1)
+                distributed.wait([task], timeout=0.1)
             except TimeoutError:
                 pass
+        for old in [p for p in (*stats.results, *stats.lost) if p[: len(prefix)] == prefix]:
+            stats.results.pop(old, None)
+            stats.lost.pop(old, None)
         try:
-            tree: Subtree = root.result()
+            tree: Subtree = task.result()
         except _lost_errors(distributed) as exc:
-            stats.lost[()] = f"{type(exc).__name__}: {exc}"
+            stats.lost[prefix] = f"{type(exc).__name__}: {exc}"
             return
         finally:
-            root.release()
+            task.release()
         stats.results.update(tree.results)
         stats.lost.update(tree.lost)
+
+    def _hear(self, run: _Run, event: tuple) -> None:
+        """A task's event: it failed (every task ends), or it ended its search."""
+        if event[0] == "failed":
+            run.point_var.set(_ALL)
+            return
+        _, prefix, n, stops_at, handed, violations = event
+        self.stats.events += 1
+        run.paths += n
+        if stops_at is not None and (run.point is None or stops_at < run.point):
+            run.point = stops_at
+            run.point_var.set(run.point)
+        changed = False
+        for names, path in violations:
+            for name in names:
+                if name not in run.failed or path < run.failed[name]:
+                    run.failed[name] = path
+                    changed = True
+        if changed:
+            run.failed_var.set(dict(run.failed))
+            if run.shrinking and run.everything <= set(run.failed):  # the search stops by then
+                last = max(run.failed.values())
+                if run.point is None or last < run.point:
+                    run.point = last
+                    run.point_var.set(run.point)
+        if self.on_result is not None:
+            self.on_result(TaskEvent(tuple(prefix), n, stops_at, handed))
 
     def _settle(self, run_id: str, point_var: Any) -> None:
         """End what is left of the run on the cluster (tasks orphaned by a dead
@@ -757,8 +875,8 @@ def _the_job(job: Job) -> Job:
     return job
 
 
-def _close(events: Any, point_var: Any) -> None:
-    for thing in (point_var.delete, events.close):
+def _close(events: Any, *variables: Any) -> None:
+    for thing in (*(v.delete for v in variables), events.close):
         try:
             thing()
         except Exception:  # noqa: BLE001 - the scheduler forgets them with the client
