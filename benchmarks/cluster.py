@@ -5,10 +5,14 @@
 For each instance (Shelf Filling with 3, 4 and 5 objects, and the Shopping Demo
 with 5 articles, the sweep's largest instance over 60 s; see
 examples/supermarket/scaling/): wall time of the sequential search, of
-`--cluster local:1` and of `--cluster local:2`, side by side, each in this run;
+`--cluster local:1` and of `--cluster local:2`, side by side, each in this run,
+all with the default search (every property until it has a counterexample);
 the tasks the cluster search created, the share of the workers' time spent
 grounding (building a verifier once per worker, and grounding new timepoints),
-and the verdicts and paths (which must agree).
+and the verdicts and paths (which must agree). A second table says where the
+cluster's time goes: starting the workers, the tasks' own time, grounding,
+workers idle, the overhead per task (on one worker), the subtrees searched
+again (`reruns`) and the merge on the client.
 
 Then a small simulation of the scheduler estimates what more machines would
 give: the task tree measured on `local:1` (each task's duration, which task
@@ -135,7 +139,10 @@ def _on_cluster(name: str, workers: int, timeout: float | None, split_after: flo
     stats = search.stats
     setups = [r.setup_seconds for r in stats.results.values() if r.setup_seconds > 0]
     busy = stats.task_seconds()
+    # on one worker the tasks run one after the other: the rest of the search's
+    # time is the cost of having tasks (submitting, scheduling, results, waiting)
     overhead = max(0.0, (stats.seconds - busy) / max(1, stats.tasks)) if workers == 1 else None
+    ground = stats.grounding_seconds()
     return {
         "verdict": result.verdict.label,
         "paths": result.paths,
@@ -144,10 +151,14 @@ def _on_cluster(name: str, workers: int, timeout: float | None, split_after: flo
         "tasks": stats.tasks,
         "lost": len(stats.lost),
         "task_s": round(busy, 3),
-        "grounding_share": round(stats.grounding_seconds() / busy, 3) if busy else 0.0,
-        "grounding_per_task_s": round(stats.grounding_seconds() / max(1, stats.tasks), 4),
+        "grounding_s": round(ground, 3),
+        "grounding_share": round(ground / busy, 3) if busy else 0.0,
+        "grounding_per_task_s": round(ground / max(1, stats.tasks), 4),
         "setup_s": round(sum(setups) / len(setups), 3) if setups else 0.0,
         "overhead_s": None if overhead is None else round(overhead, 4),
+        "idle_s": round(max(0.0, stats.seconds * workers - busy), 3),
+        "reruns": stats.reruns,
+        "merge_s": round(stats.merge_seconds, 3),
         "tree": {
             prefix: SimTask(stats.parents[prefix], r.seconds - r.setup_seconds)
             for prefix, r in stats.results.items()
@@ -167,6 +178,25 @@ def measure(name: str, timeout: float | None, split_after: float) -> dict:
         for m in MACHINES
     }
     return row
+
+
+def _where(rows: list[dict]) -> str:
+    """Where the cluster's time goes, per run."""
+    head = (
+        "| instance | run | wall s | worker start s | task time s | grounding s (share) "
+        "| set-up per worker s | idle worker s | overhead per task s | reruns | merge s |"
+    )
+    lines = [head, "|" + "---|" * 11]
+    for r in rows:
+        for k in ("local_1", "local_2"):
+            c = r[k]
+            lines.append(
+                f"| {r['instance']} | {k.replace('_', ':')} | {c['wall_s']} | {c['startup_s']} "
+                f"| {c['task_s']} | {c['grounding_s']} ({c['grounding_share']:.0%}) "
+                f"| {c['setup_s']} | {c['idle_s']} | {c['overhead_s']} | {c['reruns']} "
+                f"| {c['merge_s']} |"
+            )
+    return "\n".join(lines)
 
 
 def _table(rows: list[dict]) -> str:
@@ -218,6 +248,8 @@ def main() -> int:
     else:
         print(f"machine: {machine}; split after {args.split_after:g} s")
         print(_table(rows))
+        print()
+        print(_where(rows))
     bad = [
         r["instance"]
         for r in rows

@@ -531,7 +531,7 @@ def _failed_before(run_id: str, prefix: tuple[int, ...]) -> set[str]:
         )
     except Exception:  # noqa: BLE001 - not known: check them all
         return set()
-    return {name for name, path in (failed or {}).items() if path < list(prefix)}
+    return {name for name, path in (failed or {}).items() if list(path) < list(prefix)}
 
 
 def _wanted(worker: Any, key: Any) -> bool:
@@ -774,14 +774,16 @@ class ClusterSearch:
         if event[0] == "failed":
             run.point_var.set(_ALL)
             return
-        _, prefix, n, stops_at, handed, violations = event
+        _, prefix, n, stops_at, handed, violations = event  # lists may come as tuples
+        stops_at = None if stops_at is None else list(stops_at)
         self.stats.events += 1
         run.paths += n
         if stops_at is not None and (run.point is None or stops_at < run.point):
             run.point = stops_at
             run.point_var.set(run.point)
         changed = False
-        for names, path in violations:
+        for names, path_ in violations:
+            path = list(path_)
             for name in names:
                 if name not in run.failed or path < run.failed[name]:
                     run.failed[name] = path
