@@ -3,18 +3,28 @@
 Tasks are subtrees of the search tree, named by the prefix of choices that roots
 them (the representation `--jobs` uses, `seecer.symex.search`). The search
 starts as one task, the whole tree. A task that has run longer than
-`split_after` seconds stops at its next backtrack and returns, with the paths it
-explored, its untried siblings (`Limits.hand_back`); each becomes a new task,
-so an unbalanced tree spreads over the workers while it is searched. Dask's
-scheduler places the tasks, steals work between workers and reruns the tasks of
-a worker that died; no scheduling is done here.
+`split_after` seconds stops at its next backtrack (`Limits.hand_back`) and hands
+its untried siblings back to the scheduler from inside the worker: it submits
+each as a new task through `distributed.worker_client()` (which secedes the
+task from the worker's thread pool while it waits for them, and rejoins after)
+and returns its own result with theirs, keyed by prefix. So an unbalanced tree
+spreads over the workers while it is searched. Dask's scheduler places the
+tasks, steals work between workers and reruns the tasks of a worker that died;
+no scheduling is done here.
 
-The client drives it: it submits the root, and for every result the subtrees
-handed back, each under a key made from its prefix, so a prefix is one task
-however often Dask runs it, and a result is counted once. The results, keyed by
-prefix, are merged in depth-first order by `parallel.merge_tree`, the merge
-`--jobs` uses: verdict, paths, the path of the first counterexample and where
-a search that stops early stops are those of the sequential search.
+The results, keyed by prefix (each prefix once: nothing is counted twice), are
+merged in depth-first order as `--jobs` merges them: by `parallel.merge_tree`
+with `--first` or `--all`, and by `PlanVerifier.merge_open` for the default
+search, which drops a property once it has a counterexample and goes on until
+every property that can fail has one. Each task checks a superset of the
+properties the sequential search has open where it begins (those its parent had
+left, less those known to fail on a path before it), as `merge_open` needs.
+Where a task stopped a path at a violation of properties the sequential search
+had dropped by then (found first by a task running at the same time), the
+sequential search would have followed that path further: that task's subtree
+is searched again on the cluster with the properties now known to be open
+there, before the merge. Verdict, paths, the counterexamples' paths and where a
+search that stops early stops are those of the sequential search.
 
 Workers never receive a grounded session. A task carries a `Job` (the plan, the
 environment with every file it loads, the binding, the options), sent to the
@@ -24,11 +34,13 @@ Where the worker sees the same files at the client's paths (one machine, a
 shared file system) it loads them there; otherwise it writes them under its
 temporary directory first (reports then name those copies).
 
-Once a path stops the search (a counterexample, an inconsistency), the tasks
-that lie after it in depth-first order are not needed: the client publishes
-that path in a Dask `Variable`, which running tasks poll, and the tasks after
-it end at their next path; the tasks before it still run. The search returns
-only when no task of it is left on the cluster.
+Tasks tell the client, through a Dask `Queue`, when they end (paths, where they
+stopped the search, the properties they found failing). Once a path stops the
+search (a counterexample with `--first`, every property failing, an
+inconsistency), the tasks after it in depth-first order are not needed: the
+client publishes that path in a Dask `Variable`, which running tasks poll, and
+they end at their next path. The search returns only when no task of it is
+left on the cluster.
 """
 
 from __future__ import annotations
