@@ -277,6 +277,44 @@ def test_supermarket_plans_on_the_cluster(client, plan: str, env: str) -> None:
     _idle(client)
 
 
+def test_hand_backs_are_submitted_from_inside_the_worker(client) -> None:
+    """A task hands its siblings back as tasks it submits itself (worker_client):
+    a worker's client wants them, and the parent waits seceded ("long-running");
+    every subtree's result comes once, from the task its parent submitted."""
+    seen: dict[str, set] = {"wanted_by": set(), "states": set()}
+
+    def look(_event) -> None:
+        wanted = client.run_on_scheduler(
+            lambda dask_scheduler: [
+                c.client_key
+                for k, ts in dask_scheduler.tasks.items()
+                if str(k).startswith("seecer-") and not str(k).startswith("seecer-job-")
+                for c in ts.who_wants
+            ]
+        )
+        seen["wanted_by"].update(str(w).split("-")[1] for w in wanted)
+        states = client.run(
+            lambda dask_worker: [
+                ts.state
+                for k, ts in dask_worker.state.tasks.items()
+                if str(k).startswith("seecer-")
+            ]
+        )
+        seen["states"].update(st for sts in states.values() for st in sts)
+
+    plan, env = SUPER / "shopping_demo.lisp", SUPER / "shopping.e"
+    result, stats = _on_cluster(client, plan, env, on_result=look)
+    assert result.verdict is Verdict.SAFE and result.paths == 16
+    assert "worker" in seen["wanted_by"]  # Client-worker-...: submitted on a worker
+    assert "long-running" in seen["states"]  # a parent seceded while it waits
+    for prefix, res in stats.results.items():
+        if prefix:
+            parent = stats.results[res.parent].exploration
+            assert list(prefix) in [p for _, p in parent.tasks]
+    assert sum(r.exploration.paths for r in stats.results.values()) == 16
+    _idle(client)
+
+
 def test_a_timeout_on_the_cluster_is_unknown_never_safe(client) -> None:
     plan, env = SUPER / "shopping_demo.lisp", SUPER / "shopping.e"
     result, _stats = _on_cluster(client, plan, env, timeout=0.05)

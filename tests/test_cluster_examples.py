@@ -110,13 +110,16 @@ def _failing(result) -> list[set[str]]:
 
 
 @pytest.mark.parametrize(
-    "plan,env",
+    "plan,env,same_path",
     [
-        ("vacuum/vacuum_mutant_inverted.lisp", "vacuum/vacuum_plan.e"),
-        ("supermarket/shopping_demo_mod1.lisp", "supermarket/shopping.e"),
+        ("vacuum/vacuum_mutant_inverted.lisp", "vacuum/vacuum_plan.e", False),
+        # the second property fails further along the first one's path, followed past it
+        ("supermarket/shopping_demo_mod1.lisp", "supermarket/shopping.e", True),
     ],
 )
-def test_two_properties_failing_on_different_paths(client, plan: str, env: str) -> None:
+def test_two_properties_failing_on_different_paths(
+    client, plan: str, env: str, same_path: bool
+) -> None:
     """The default search goes on after the first counterexample, until every
     property that can fail has one: so does the cluster (not --first)."""
     path, env_path = EXAMPLES / plan, EXAMPLES / env
@@ -124,7 +127,7 @@ def test_two_properties_failing_on_different_paths(client, plan: str, env: str) 
     one = verifier.run()
     assert one.verdict is Verdict.UNSAFE and len(one.counterexamples) == 2
     a, b = one.counterexamples
-    assert [p.what for p in a.path] != [p.what for p in b.path]
+    assert ([p.what for p in a.path] == [p.what for p in b.path]) is same_path
     assert _failing(one)[0].isdisjoint(_failing(one)[1])
     verifier, job = _verifier(path, env_path)
     verifier.explorer = cluster.ClusterSearch(client, job, 0.0)
