@@ -438,7 +438,8 @@ def _search(
     started = _time.time()
     verifier, setup = _acquire(job)
     try:
-        verifier.open, verifier._closed = set(open_) - _failed_before(run_id, prefix), False
+        verifier.open.names = set(open_) - _failed_before(run_id, prefix)
+        verifier.open.closed = False
         t0 = _time.perf_counter()
 
         def hand_back() -> bool:
@@ -448,7 +449,7 @@ def _search(
         limits = Limits(
             job.options.max_paths, left, _StopPoint(variable, prefix), hand_back=hand_back
         )
-        if verifier.open or job.options.first or job.options.all:
+        if verifier.open.names or not verifier.open.shrinking:
             part = parallel.run_in_big_stack(verifier.run_subtree, list(prefix), limits)
         else:  # every property fails before it: the sequential search stops before it
             part = (Exploration(complete=False, stop_reason="not needed"), [], (0, 0.0, 0.0))
@@ -456,7 +457,7 @@ def _search(
         stops_at = None
         if records and verifier.stops(records[-1]):
             stops_at = [d.chosen for d in records[-1].decisions]
-        left_open = set(verifier.open)
+        left_open = set(verifier.open.names)
     finally:
         _release(job, verifier)
     seconds = _time.time() - started
@@ -707,12 +708,12 @@ class ClusterSearch:
         # it dies, the scheduler computes it again (from the spec it keeps).
         run.job = self.client.submit(_the_job, self.job, key=_job_key(run.id), pure=False)
         run.deadline = None if limits.timeout is None else _time.time() + limits.timeout
-        everything = frozenset(verifier.open)  # after the initial check: every property
-        run.everything, run.shrinking = everything, verifier._shrinking()
+        everything = frozenset(verifier.open.names)  # after the initial check: every property
+        run.everything, run.shrinking = everything, verifier.open.shrinking
         self.stats = ClusterStats()
         try:
             self._drive(run, (), everything, None)
-            while verifier._shrinking() and self.stats.reruns < _MAX_RERUNS:
+            while verifier.open.shrinking and self.stats.reruns < _MAX_RERUNS:
                 again = _first_mismatch(self.stats, everything)
                 if again is None:
                     break
@@ -831,10 +832,10 @@ class ClusterSearch:
                 complete=False, stop_reason="the cluster lost the search's root task"
             )
             return verifier.adopt(lost, [], limits)
-        if verifier._shrinking():
+        if verifier.open.shrinking:
             top, pieces, owners = flatten(parts)
             used: list[int] = []
-            exploration = verifier.merge_open(top, pieces, set(verifier.open), limits, used)
+            exploration = verifier.merge_open(top, pieces, set(verifier.open.names), limits, used)
             roots = list(dict.fromkeys(owners[i] for i in used))
         else:
             merged = parallel.merge_tree((), parts, stop)
