@@ -3,18 +3,28 @@
 Tasks are subtrees of the search tree, named by the prefix of choices that roots
 them (the representation `--jobs` uses, `seecer.symex.search`). The search
 starts as one task, the whole tree. A task that has run longer than
-`split_after` seconds stops at its next backtrack and returns, with the paths it
-explored, its untried siblings (`Limits.hand_back`); each becomes a new task,
-so an unbalanced tree spreads over the workers while it is searched. Dask's
-scheduler places the tasks, steals work between workers and reruns the tasks of
-a worker that died; no scheduling is done here.
+`split_after` seconds stops at its next backtrack (`Limits.hand_back`) and hands
+its untried siblings back to the scheduler from inside the worker: it submits
+each as a new task through `distributed.worker_client()` (which secedes the
+task from the worker's thread pool while it waits for them, and rejoins after)
+and returns its own result with theirs, keyed by prefix. So an unbalanced tree
+spreads over the workers while it is searched. Dask's scheduler places the
+tasks, steals work between workers and reruns the tasks of a worker that died;
+no scheduling is done here.
 
-The client drives it: it submits the root, and for every result the subtrees
-handed back, each under a key made from its prefix, so a prefix is one task
-however often Dask runs it, and a result is counted once. The results, keyed by
-prefix, are merged in depth-first order by `parallel.merge_tree`, the merge
-`--jobs` uses: verdict, paths, the path of the first counterexample and where
-a search that stops early stops are those of the sequential search.
+The results, keyed by prefix (each prefix once: nothing is counted twice), are
+merged in depth-first order as `--jobs` merges them: by `parallel.merge_tree`
+with `--first` or `--all`, and by `PlanVerifier.merge_open` for the default
+search, which drops a property once it has a counterexample and goes on until
+every property that can fail has one. Each task checks a superset of the
+properties the sequential search has open where it begins (those its parent had
+left, less those known to fail on a path before it), as `merge_open` needs.
+Where a task stopped a path at a violation of properties the sequential search
+had dropped by then (found first by a task running at the same time), the
+sequential search would have followed that path further: that task's subtree
+is searched again on the cluster with the properties now known to be open
+there, before the merge. Verdict, paths, the counterexamples' paths and where a
+search that stops early stops are those of the sequential search.
 
 Workers never receive a grounded session. A task carries a `Job` (the plan, the
 environment with every file it loads, the binding, the options), sent to the
@@ -24,17 +34,18 @@ Where the worker sees the same files at the client's paths (one machine, a
 shared file system) it loads them there; otherwise it writes them under its
 temporary directory first (reports then name those copies).
 
-Once a path stops the search (a counterexample, an inconsistency), the tasks
-that lie after it in depth-first order are not needed: the client publishes
-that path in a Dask `Variable`, which running tasks poll, and the tasks after
-it end at their next path; the tasks before it still run. The search returns
-only when no task of it is left on the cluster.
+Tasks tell the client, through a Dask `Queue`, when they end (paths, where they
+stopped the search, the properties they found failing). Once a path stops the
+search (a counterexample with `--first`, every property failing, an
+inconsistency), the tasks after it in depth-first order are not needed: the
+client publishes that path in a Dask `Variable`, which running tasks poll, and
+they end at their next path. The search returns only when no task of it is
+left on the cluster.
 """
 
 from __future__ import annotations
 
 import hashlib
-import heapq
 import io
 import logging
 import os
@@ -52,13 +63,14 @@ from typing import Any
 
 from seecer.dec.loader import FOUNDATIONS_DIR
 from seecer.errors import SeecerError
-from seecer.symex.search import Exploration, Limits, PathRecord
+from seecer.symex.search import Exploration, Limits, PathEnd, PathRecord
 from seecer.verify import parallel
 
 DEFAULT_SPLIT_AFTER = 1.0  # seconds a task runs before it hands its siblings back
 DEFAULT_CONNECT_TIMEOUT = 10.0
 _POLL_EVERY = 0.2  # seconds between a task's looks at the stop point
-_IN_FLIGHT_PER_WORKER = 2  # tasks at the scheduler per worker; the others wait in order
+
+_MAX_RERUNS = 64  # subtrees searched again (see _first_mismatch); then the client finishes
 _ALL = "all"  # the stop point that ends every task (an error, an interruption)
 
 
@@ -200,10 +212,7 @@ def job_for(
         files.append((name, Path(name).read_text(encoding="utf-8")))
     # jobs: one process per worker; started: the client's clock, not a worker's (the
     # run's one deadline is kept by the client, see `verify`)
-    # first: tasks are merged as the first-counterexample search (see `verify`)
-    options = replace(
-        options, jobs=1, split_at=None, started=None, first=options.first or not options.all
-    )
+    options = replace(options, jobs=1, split_at=None, started=None)
     digest = hashlib.sha256()
     for part in (os.getcwd(), *plans, env, binding or "", *include, repr(options), repr(reading)):
         digest.update(part.encode() + b"\0")
@@ -322,12 +331,23 @@ class TaskResult:
     part: tuple  # (Exploration, reasons, (solver calls, grounding s, solving s))
     worker: str
     started: float  # wall clock, on the worker
-    seconds: float  # wall time of the task, set-up included
+    seconds: float  # wall time of the task's own search, set-up included (not its waiting)
     setup_seconds: float  # building the verifier (0 when the worker had it)
+    parent: tuple[int, ...] | None = None  # the task that handed this subtree back
 
     @property
     def exploration(self) -> Exploration:
         return self.part[0]
+
+
+@dataclass
+class Subtree:
+    """What a task returns: its own result and those of the subtrees it handed
+    back, all keyed by prefix (each prefix once: nothing is counted twice), and
+    the subtrees the cluster lost (prefix -> why)."""
+
+    results: dict[tuple[int, ...], TaskResult] = field(default_factory=dict)
+    lost: dict[tuple[int, ...], str] = field(default_factory=dict)
 
 
 class _StopPoint:
@@ -353,20 +373,73 @@ class _StopPoint:
         return self.past
 
 
+def task_key(run_id: str, prefix: Sequence[int]) -> str:
+    """The Dask key of the task at `prefix` (a fresh suffix per submission: a
+    parent rerun after its worker died never meets its first run's children)."""
+    return f"seecer-{run_id}-" + (".".join(map(str, prefix)) or "root") + "-" + uuid.uuid4().hex[:6]
+
+
 def run_task(
     job: Job,
     prefix: tuple[int, ...],
+    open_: frozenset[str],
     deadline: float | None,
     split_after: float | None,
-    stop_point: str,
-) -> TaskResult:
-    """A Dask task: explore the subtree at `prefix` with this worker's verifier."""
+    run_id: str,
+    parent: tuple[int, ...] | None = None,
+) -> Subtree:
+    """A Dask task: explore the subtree at `prefix` with this worker's verifier,
+    checking the properties `open_` (a superset of those the sequential search
+    has open there). A task that runs longer than `split_after` seconds hands
+    its untried siblings back to the scheduler from inside the worker: it
+    submits each as a new task (`worker_client`, which secedes this task from
+    the worker's thread pool while it waits, and rejoins after), and returns
+    its own result with theirs."""
     distributed = _distributed()
     worker = distributed.get_worker()
-    variable = distributed.Variable(stop_point, client=distributed.get_client())
+    me = worker.get_current_task()
+    events = distributed.Queue(_events_name(run_id), client=distributed.get_client())
+    try:
+        res, left_open, stops_at = _search(job, prefix, open_, deadline, split_after, run_id)
+        res.parent = parent
+        ex = res.exploration
+        events.put(("done", prefix, ex.paths, stops_at, len(ex.tasks), _violations(ex)))
+        out = Subtree({prefix: res})
+        if ex.tasks and _wanted(worker, me):
+            _hand_back(
+                distributed,
+                job,
+                ex,
+                prefix,
+                frozenset(left_open),
+                deadline,
+                split_after,
+                run_id,
+                out,
+            )
+    except Exception:
+        events.put(("failed", prefix))  # the client ends the other tasks
+        raise
+    return out
+
+
+def _search(
+    job: Job,
+    prefix: tuple[int, ...],
+    open_: frozenset[str],
+    deadline: float | None,
+    split_after: float | None,
+    run_id: str,
+) -> tuple[TaskResult, set[str], list[int] | None]:
+    """The task's own search; with the properties still open after it, and the
+    path where it stopped the search (None if it did not)."""
+    distributed = _distributed()
+    variable = distributed.Variable(_stop_name(run_id), client=distributed.get_client())
     started = _time.time()
     verifier, setup = _acquire(job)
     try:
+        verifier.open.names = set(open_) - _failed_before(run_id, prefix)
+        verifier.open.closed = False
         t0 = _time.perf_counter()
 
         def hand_back() -> bool:
@@ -376,10 +449,128 @@ def run_task(
         limits = Limits(
             job.options.max_paths, left, _StopPoint(variable, prefix), hand_back=hand_back
         )
-        part = parallel.run_in_big_stack(verifier.run_subtree, list(prefix), limits)
+        if verifier.open.names or not verifier.open.shrinking:
+            part = parallel.run_in_big_stack(verifier.run_subtree, list(prefix), limits)
+        else:  # every property fails before it: the sequential search stops before it
+            part = (Exploration(complete=False, stop_reason="not needed"), [], (0, 0.0, 0.0))
+        records = part[0].records
+        stops_at = None
+        if records and verifier.stops(records[-1]):
+            stops_at = [d.chosen for d in records[-1].decisions]
+        left_open = set(verifier.open.names)
     finally:
         _release(job, verifier)
-    return TaskResult(prefix, part, worker.address, started, _time.time() - started, setup)
+    seconds = _time.time() - started
+    name = distributed.get_worker().address
+    return TaskResult(prefix, part, name, started, seconds, setup), left_open, stops_at
+
+
+def _hand_back(
+    distributed: Any,
+    job: Job,
+    ex: Exploration,
+    prefix: tuple[int, ...],
+    open_: frozenset[str],
+    deadline: float | None,
+    split_after: float | None,
+    run_id: str,
+    out: Subtree,
+) -> None:
+    """Submit the untried siblings as tasks of their own, wait for them outside
+    the worker's thread pool, and add what they return to `out`. The deepest
+    first: they come first in depth-first order (Dask runs higher priorities
+    first). A sibling's error is raised once all have ended."""
+    lost_kinds = _lost_errors(distributed)
+    failure: BaseException | None = None
+    with distributed.worker_client() as client:  # secede() ... rejoin()
+        job_future = distributed.Future(_job_key(run_id), client=client)
+        futures = [
+            (
+                tuple(sub),
+                client.submit(
+                    run_task,
+                    job_future,
+                    tuple(sub),
+                    open_,
+                    deadline,
+                    split_after,
+                    run_id,
+                    prefix,
+                    key=task_key(run_id, sub),
+                    pure=False,
+                    priority=len(sub),
+                ),
+            )
+            for _, sub in ex.tasks
+        ]
+        distributed.wait([f for _, f in futures])
+        for sub, fut in futures:
+            try:
+                part: Subtree = fut.result()
+            except lost_kinds as exc:  # the cluster lost it: Unknown, never Safe
+                out.lost[sub] = f"{type(exc).__name__}: {exc}"
+                continue
+            except Exception as exc:  # noqa: BLE001 - raised once all have ended
+                failure = failure or exc
+                continue
+            finally:
+                fut.release()
+            out.results.update(part.results)
+            out.lost.update(part.lost)
+        job_future.release()
+    if failure is not None:
+        raise failure
+
+
+def _violations(ex: Exploration) -> list[tuple[list[str], list[int]]]:
+    """The properties each violated path of `ex` violates, with the path."""
+    out = []
+    for r in ex.records:
+        if r.end is PathEnd.VIOLATED:
+            names = sorted({v.property for v in r.detail.counterexample.violations})
+            out.append((names, [d.chosen for d in r.decisions]))
+    return out
+
+
+def _failed_before(run_id: str, prefix: tuple[int, ...]) -> set[str]:
+    """The properties known to fail on a path before the subtree at `prefix` in
+    depth-first order: the sequential search has dropped them there, so the
+    task need not check them (what it checks stays a superset of the
+    sequential search's open properties, as `merge_open` needs)."""
+    distributed = _distributed()
+    try:
+        failed = distributed.Variable(_failed_name(run_id), client=distributed.get_client()).get(
+            timeout=5
+        )
+    except Exception:  # noqa: BLE001 - not known: check them all
+        return set()
+    return {name for name, path in (failed or {}).items() if list(path) < list(prefix)}
+
+
+def _wanted(worker: Any, key: Any) -> bool:
+    """Is this task still wanted (not released by the scheduler, as the orphans
+    of a parent whose worker died are)?"""
+    try:
+        ts = worker.state.tasks.get(key)
+    except Exception:  # noqa: BLE001 - when unsure, hand back
+        return True
+    return ts is None or ts.state not in ("cancelled", "released", "forgotten")
+
+
+def _stop_name(run_id: str) -> str:
+    return f"seecer-stop-{run_id}"
+
+
+def _failed_name(run_id: str) -> str:
+    return f"seecer-failed-{run_id}"
+
+
+def _events_name(run_id: str) -> str:
+    return f"seecer-events-{run_id}"
+
+
+def _job_key(run_id: str) -> str:
+    return f"seecer-job-{run_id}"
 
 
 # ---------------------------------------------------------------- the client
@@ -387,17 +578,23 @@ def run_task(
 
 @dataclass
 class ClusterStats:
-    """What a cluster search did: every task's result (by prefix) and its parent."""
+    """What a cluster search did: every task's result (by prefix), and the lost."""
 
     results: dict[tuple[int, ...], TaskResult] = field(default_factory=dict)
-    parents: dict[tuple[int, ...], tuple[int, ...] | None] = field(default_factory=dict)
     lost: dict[tuple[int, ...], str] = field(default_factory=dict)
     workers: int = 0
     seconds: float = 0.0
+    events: int = 0  # tasks the client heard of while they ran
+    reruns: int = 0  # subtrees searched again with the sequential search's properties
+    merge_seconds: float = 0.0  # merging on the client (with any search it finishes)
+
+    @property
+    def parents(self) -> dict[tuple[int, ...], tuple[int, ...] | None]:
+        return {p: r.parent for p, r in self.results.items()}
 
     @property
     def tasks(self) -> int:
-        return len(self.parents)
+        return len(self.results) + len(self.lost)
 
     def task_seconds(self) -> float:
         return sum(r.seconds for r in self.results.values())
@@ -407,11 +604,79 @@ class ClusterStats:
         return sum(r.setup_seconds + r.part[2][1] for r in self.results.values())
 
 
+@dataclass(frozen=True)
+class TaskEvent:
+    """A task ended its own search (told to the client while the run goes on)."""
+
+    prefix: tuple[int, ...]
+    paths: int
+    stops_at: list[int] | None  # the path where it stopped the search
+    handed_back: int  # subtrees it handed back
+
+
 Progress = Callable[[int, int, int], None]  # (paths done, tasks running, workers)
+
+
+@dataclass
+class _Run:
+    """One search on the cluster: its names there, and what the client knows."""
+
+    id: str
+    job: Any = None  # the future of the job
+    point_var: Any = None  # the path where the search stops, for the tasks
+    failed_var: Any = None  # property -> the first path known to violate it
+    events: Any = None  # the queue of the tasks' events
+    deadline: float | None = None
+    point: list[int] | None = None
+    failed: dict[str, list[int]] = field(default_factory=dict)
+    paths: int = 0
+    everything: frozenset[str] = frozenset()  # the properties checked
+    shrinking: bool = False  # a property is dropped once it has a counterexample
+
+
+def _first_mismatch(
+    stats: ClusterStats, everything: frozenset[str]
+) -> tuple[tuple[int, ...], frozenset[str], tuple[int, ...] | None] | None:
+    """The first task, in depth-first order, with a path that the sequential
+    search would have followed further: the task stopped it at a violation of
+    properties only that the sequential search had dropped by then (another
+    task, running at the same time, found them first). `merge_open` would
+    finish the search from that path in the client, alone; instead the task's
+    subtree is searched again on the cluster with the properties the
+    sequential search has open where it begins (now known exactly). Its prefix,
+    those properties and its parent; None when there is no such task (or the
+    search ends before one)."""
+    parts = {p: r.exploration for p, r in stats.results.items()}
+    if () not in parts:
+        return None
+    _top, pieces, owners = flatten(parts)
+    open_ = set(everything)
+    at_start: dict[tuple[int, ...], frozenset[str]] = {}
+    for piece, owner in zip(pieces, owners, strict=True):
+        at_start.setdefault(owner, frozenset(open_))
+        if piece is None:
+            return None
+        for r in piece.records:
+            if r.end is PathEnd.INCONSISTENT:
+                return None
+            if r.end is PathEnd.VIOLATED:
+                names = {v.property for v in r.detail.counterexample.violations}
+                if not names & open_:
+                    return owner, at_start[owner], stats.results[owner].parent
+                open_ -= names
+                if not open_:
+                    return None
+        if not piece.complete:
+            return None
+    return None
 
 
 class ClusterSearch:
     """A `PlanVerifier.explorer` that runs the search on a Dask cluster."""
+
+    # It merges a search that drops a property once it has a counterexample
+    # (`PlanVerifier.merge_open`): the default search, not only --first.
+    merges_open = True
 
     def __init__(
         self,
@@ -419,13 +684,13 @@ class ClusterSearch:
         job: Job,
         split_after: float | None = DEFAULT_SPLIT_AFTER,
         progress: Progress | None = None,
-        on_result: Callable[[TaskResult], None] | None = None,
+        on_result: Callable[[TaskEvent], None] | None = None,
     ) -> None:
         self.client = client
         self.job = job
         self.split_after = split_after
         self.progress = progress
-        self.on_result = on_result  # told of every task's result (tests, benchmarks)
+        self.on_result = on_result  # told of every task that ends (tests, benchmarks)
         self.stats = ClusterStats()
 
     def __call__(
@@ -433,36 +698,149 @@ class ClusterSearch:
     ) -> Exploration:
         distributed = _distributed()
         start = _time.perf_counter()
-        run_id = uuid.uuid4().hex[:12]
-        point_var = distributed.Variable(f"seecer-stop-{run_id}", client=self.client)
-        point_var.set(None)
+        run = _Run(uuid.uuid4().hex[:12])
+        run.point_var = distributed.Variable(_stop_name(run.id), client=self.client)
+        run.point_var.set(None)
+        run.failed_var = distributed.Variable(_failed_name(run.id), client=self.client)
+        run.failed_var.set({})
+        run.events = distributed.Queue(_events_name(run.id), client=self.client)
         # The job as a task's result, not scattered data: if the worker holding
         # it dies, the scheduler computes it again (from the spec it keeps).
-        job = self.client.submit(_the_job, self.job, key=f"seecer-job-{run_id}", pure=False)
-        deadline = None if limits.timeout is None else _time.time() + limits.timeout
+        run.job = self.client.submit(_the_job, self.job, key=_job_key(run.id), pure=False)
+        run.deadline = None if limits.timeout is None else _time.time() + limits.timeout
+        everything = frozenset(verifier.open.names)  # after the initial check: every property
+        run.everything, run.shrinking = everything, verifier.open.shrinking
         self.stats = ClusterStats()
         try:
-            self._drive(run_id, job, point_var, deadline, stop)
+            self._drive(run, (), everything, None)
+            while verifier.open.shrinking and self.stats.reruns < _MAX_RERUNS:
+                again = _first_mismatch(self.stats, everything)
+                if again is None:
+                    break
+                self.stats.reruns += 1
+                self._drive(run, *again)
         except BaseException:
-            point_var.set(_ALL)  # interrupted: the running tasks end at their next path
+            run.point_var.set(_ALL)  # interrupted: the running tasks end at their next path
             raise
         finally:
-            job.release()
+            self._settle(run.id, run.point_var)
+            run.job.release()
             self.stats.workers = _workers(self.client)
             self.stats.seconds = _time.perf_counter() - start
+            _close(run.events, run.point_var, run.failed_var)
+        t0 = _time.perf_counter()
+        merged = self._merge(verifier, limits, stop)
+        self.stats.merge_seconds = _time.perf_counter() - t0
+        return merged
+
+    def _drive(
+        self,
+        run: _Run,
+        prefix: tuple[int, ...],
+        open_: frozenset[str],
+        parent: tuple[int, ...] | None,
+    ) -> None:
+        """Submit the task at `prefix` and wait for it; meanwhile hear of the tasks
+        that end (progress; the path where the search stops and the properties
+        that fail, published to the tasks). It returns when every task below it
+        has ended; its results replace those of the subtree at `prefix`."""
+        distributed = _distributed()
+        client, stats = self.client, self.stats
+        args = (run.job, prefix, open_, run.deadline, self.split_after, run.id, parent)
+        task = client.submit(run_task, *args, key=task_key(run.id, prefix), pure=False)
+        last_report = 0.0
+        if self.progress is not None:
+            self.progress(run.paths, 1, _workers(client))
+        while True:
+            done = task.done()
+            try:
+                batch = run.events.get(batch=True)
+            except Exception:  # noqa: BLE001 - heard later, or not at all: progress only
+                batch = []
+            for event in batch:
+                self._hear(run, event)
+            if done:
+                break
+            now = _time.perf_counter()
+            if self.progress is not None and now - last_report > 0.25:
+                last_report = now
+                self.progress(run.paths, _running(client, run.id), _workers(client))
+            try:
+                distributed.wait([task], timeout=0.1)
+            except TimeoutError:
+                pass
+        for old in [p for p in (*stats.results, *stats.lost) if p[: len(prefix)] == prefix]:
+            stats.results.pop(old, None)
+            stats.lost.pop(old, None)
         try:
-            point_var.delete()
-        except Exception:  # noqa: BLE001 - the scheduler forgets it with the client
-            pass
+            tree: Subtree = task.result()
+        except _lost_errors(distributed) as exc:
+            stats.lost[prefix] = f"{type(exc).__name__}: {exc}"
+            return
+        finally:
+            task.release()
+        stats.results.update(tree.results)
+        stats.lost.update(tree.lost)
+
+    def _hear(self, run: _Run, event: tuple) -> None:
+        """A task's event: it failed (every task ends), or it ended its search."""
+        if event[0] == "failed":
+            run.point_var.set(_ALL)
+            return
+        _, prefix, n, stops_at, handed, violations = event  # lists may come as tuples
+        stops_at = None if stops_at is None else list(stops_at)
+        self.stats.events += 1
+        run.paths += n
+        if stops_at is not None and (run.point is None or stops_at < run.point):
+            run.point = stops_at
+            run.point_var.set(run.point)
+        changed = False
+        for names, path_ in violations:
+            path = list(path_)
+            for name in names:
+                if name not in run.failed or path < run.failed[name]:
+                    run.failed[name] = path
+                    changed = True
+        if changed:
+            run.failed_var.set(dict(run.failed))
+            if run.shrinking and run.everything <= set(run.failed):  # the search stops by then
+                last = max(run.failed.values())
+                if run.point is None or last < run.point:
+                    run.point = last
+                    run.point_var.set(run.point)
+        if self.on_result is not None:
+            self.on_result(TaskEvent(tuple(prefix), n, stops_at, handed))
+
+    def _settle(self, run_id: str, point_var: Any) -> None:
+        """End what is left of the run on the cluster (tasks orphaned by a dead
+        worker's parent) and wait until none of its tasks is left there."""
+        point_var.set(_ALL)
+        until = _time.perf_counter() + 60
+        while _time.perf_counter() < until and _ours(self.client, run_id):
+            _time.sleep(0.05)
+
+    def _merge(
+        self, verifier: Any, limits: Limits, stop: Callable[[PathRecord], bool]
+    ) -> Exploration:
+        """The sequential search's exploration from the tasks' parts: in depth-first
+        order, as `--jobs` merges (`merge_open` when the search drops a property
+        once it has a counterexample, else `parallel.merge_tree`)."""
         stats = self.stats
         parts = {p: r.exploration for p, r in stats.results.items()}
-        merged = parallel.merge_tree((), parts, stop)
-        if merged is None:
+        if () not in parts:
             lost = Exploration(
                 complete=False, stop_reason="the cluster lost the search's root task"
             )
             return verifier.adopt(lost, [], limits)
-        exploration, roots = merged
+        if verifier.open.shrinking:
+            top, pieces, owners = flatten(parts)
+            used: list[int] = []
+            exploration = verifier.merge_open(top, pieces, set(verifier.open.names), limits, used)
+            roots = list(dict.fromkeys(owners[i] for i in used))
+        else:
+            merged = parallel.merge_tree((), parts, stop)
+            assert merged is not None  # the root is there
+            exploration, roots = merged
         if not exploration.complete and exploration.stop_reason == "a task was not run":
             exploration.stop_reason = "a task was lost on the cluster: " + "; ".join(
                 sorted(set(stats.lost.values()))
@@ -471,93 +849,53 @@ class ClusterSearch:
             exploration.stop_reason = f"timeout after {limits.timeout:g} s"  # not a task's rest
         return verifier.adopt(exploration, [stats.results[r].part for r in roots], limits)
 
-    def _drive(
-        self,
-        run_id: str,
-        job: Any,
-        point_var: Any,
-        deadline: float | None,
-        stop: Callable[[PathRecord], bool],
-    ) -> None:
-        """Submit the root, then the subtrees each result hands back, until no task
-        is left; a task's own error is raised once every task has ended.
 
-        Subtrees handed back wait here and go to the scheduler first in depth-first
-        order, a few per worker at a time: the cluster works near the front of the
-        sequential search, so a search that stops early stops about where the
-        sequential one does (submitting all at once runs them breadth-first, far
-        past a counterexample). Dask still places every task."""
-        distributed = _distributed()
-        client, stats = self.client, self.stats
-        lost_kinds = _lost_errors(distributed)
-        pending = distributed.as_completed()
-        keys: dict[str, tuple[int, ...]] = {}
-        waiting: list[tuple[list[int], tuple[int, ...], tuple[int, ...]]] = []  # a heap
-        point: list[int] | None = None  # the first path that stops the search
-        failure: BaseException | None = None
-        paths = 0
-        last_report = 0.0
-        window = _IN_FLIGHT_PER_WORKER * max(1, _workers(client))
+def flatten(
+    parts: dict[tuple[int, ...], Exploration],
+) -> tuple[Exploration, list[Exploration | None], list[tuple[int, ...]]]:
+    """The tree of tasks as the one split `merge_open` takes: a top with no
+    records whose tasks are the pieces, in depth-first order. A piece is a run
+    of one task's records between the subtrees it handed back (the last piece
+    of a task carries how it ended; the others go on); a subtree not run is a
+    None piece. Also the task each piece comes from."""
+    pieces: list[Exploration | None] = []
+    owners: list[tuple[int, ...]] = []
 
-        def submit(prefix: tuple[int, ...], parent: tuple[int, ...] | None) -> None:
-            key = f"seecer-{run_id}-" + (".".join(map(str, prefix)) or "root")
-            keys[key] = prefix
-            stats.parents[prefix] = parent
-            args = (job, prefix, deadline, self.split_after, point_var.name)
-            pending.add(client.submit(run_task, *args, key=key, pure=False))
+    def walk(prefix: tuple[int, ...]) -> None:
+        ex = parts.get(prefix)
+        if ex is None:
+            pieces.append(None)
+            owners.append(prefix)
+            return
+        piece = Exploration(runs=ex.runs)
+        for _pos, is_task, item in parallel.depth_first_items(ex):
+            if is_task:
+                pieces.append(piece)
+                owners.append(prefix)
+                piece = Exploration()
+                walk(tuple(ex.tasks[item][1]))
+            else:
+                piece.records.append(item)
+        piece.complete, piece.stop_reason = ex.complete, ex.stop_reason
+        piece.interrupted, piece.stopped_at = ex.interrupted, ex.stopped_at
+        pieces.append(piece)
+        owners.append(prefix)
 
-        def fill() -> None:
-            while waiting and pending.count() < window and failure is None:
-                order, prefix, parent = heapq.heappop(waiting)
-                if point is None or order < point:  # after the stop point: never needed
-                    submit(prefix, parent)
-
-        submit((), None)
-        if self.progress is not None:
-            self.progress(0, 1, _workers(client))
-        for fut in pending:
-            prefix = keys[fut.key]
-            try:
-                res: TaskResult = fut.result()
-            except lost_kinds as exc:  # the cluster lost it: Unknown, never Safe
-                stats.lost[prefix] = f"{type(exc).__name__}: {exc}"
-                fill()
-                continue
-            except Exception as exc:  # noqa: BLE001 - raised as --jobs does, once all end
-                if failure is None:
-                    failure = exc
-                    point_var.set(_ALL)
-                continue
-            finally:
-                fut.release()
-            if failure is not None:
-                continue
-            stats.results[prefix] = res
-            if self.on_result is not None:
-                self.on_result(res)
-            ex = res.exploration
-            paths += ex.paths
-            if ex.records and stop(ex.records[-1]):
-                path = [d.chosen for d in ex.records[-1].decisions]
-                if point is None or path < point:
-                    point = path
-                    point_var.set(point)
-            for _, sub in ex.tasks:
-                heapq.heappush(waiting, (list(sub), tuple(sub), prefix))
-            now = _time.perf_counter()
-            if now - last_report > 0.25:
-                last_report = now
-                workers = _workers(client)
-                window = _IN_FLIGHT_PER_WORKER * max(1, workers)
-                if self.progress is not None:
-                    self.progress(paths, _running(client, keys), workers)
-            fill()
-        if failure is not None:
-            raise failure
+    walk(())
+    top = Exploration(tasks=[(0, list(o)) for o in owners])
+    return top, pieces, owners
 
 
 def _the_job(job: Job) -> Job:
     return job
+
+
+def _close(events: Any, *variables: Any) -> None:
+    for thing in (*(v.delete for v in variables), events.close):
+        try:
+            thing()
+        except Exception:  # noqa: BLE001 - the scheduler forgets them with the client
+            pass
 
 
 def _lost_errors(distributed: Any) -> tuple[type[BaseException], ...]:
@@ -580,9 +918,23 @@ def _lost_errors(distributed: Any) -> tuple[type[BaseException], ...]:
     return tuple(kinds)
 
 
-def _running(client: Any, keys: dict[str, tuple[int, ...]]) -> int:
+def _ours(client: Any, run_id: str) -> bool:
+    """Is a task of this run still on the scheduler?"""
+    mark = f"seecer-{run_id}-"
     try:
-        return sum(1 for ks in client.processing().values() for k in ks if k in keys)
+        return bool(
+            client.run_on_scheduler(
+                lambda dask_scheduler: any(str(k).startswith(mark) for k in dask_scheduler.tasks)
+            )
+        )
+    except Exception:  # noqa: BLE001 - cannot tell: do not wait
+        return False
+
+
+def _running(client: Any, run_id: str) -> int:
+    mark = f"seecer-{run_id}-"
+    try:
+        return sum(1 for ks in client.processing().values() for k in ks if str(k).startswith(mark))
     except Exception:  # noqa: BLE001 - progress only
         return 0
 
