@@ -37,6 +37,7 @@ sys.path.insert(0, str(ROOT))
 
 from benchmarks.machine import cpu_name  # noqa: E402
 from seecer.dec.reasoner import load_domain  # noqa: E402
+from seecer.symex.engine import merge_count  # noqa: E402
 from seecer.verify.binding import Binding  # noqa: E402
 from seecer.verify.plan import PlanOptions, PlanVerifier, load_plan  # noqa: E402
 
@@ -92,7 +93,8 @@ def verify(plan: Path, env: Path, binding: Path, timeout: float | None, jobs: in
     program = load_plan(str(plan))
     dom = load_domain(str(env))
     options = PlanOptions(timeout=timeout, jobs=jobs, first=True)  # the paper: --first
-    result = PlanVerifier(program, dom, Binding.load(str(binding)), options).run()
+    verifier = PlanVerifier(program, dom, Binding.load(str(binding)), options)
+    result = verifier.run()
     total = time.perf_counter() - start
     failing = sorted(
         {v.property for cx in result.counterexamples for v in cx.counterexample.violations}
@@ -104,6 +106,8 @@ def verify(plan: Path, env: Path, binding: Path, timeout: float | None, jobs: in
         "grounding_s": round(result.ground_seconds, 3),
         "solving_s": round(result.solve_seconds, 3),
         "solver_calls": result.solver_calls,
+        # branches merged instead of split (in this process: not a worker's, --jobs)
+        "merges": merge_count(verifier._native_cache),
         "failing": failing,
         "reasons": result.reasons,
     }
@@ -216,6 +220,7 @@ def main(argv: list[str] | None = None) -> int:
                 "grounding_s": r["grounding_s"],
                 "solving_s": r["solving_s"],
                 "solver_calls": r["solver_calls"],
+                "merges": r["merges"],
                 "failing": ", ".join(r["failing"]),
                 "paper LOC": row.paper_loc,
                 "paper verdict": row.paper_verdict,
@@ -241,7 +246,7 @@ def main(argv: list[str] | None = None) -> int:
                     "plan": plan,
                     "objects": n,
                     "jobs": args.jobs,
-                    **{k: r[k] for k in ("verdict", "paths", "time_s", "solver_calls")},
+                    **{k: r[k] for k in ("verdict", "paths", "time_s", "solver_calls", "merges")},
                 }
             )
             if not args.json:
@@ -256,6 +261,7 @@ def main(argv: list[str] | None = None) -> int:
         "LOC",
         "verdict",
         "paths",
+        "merges",
         "time_s",
         "grounding_s",
         "solving_s",
@@ -274,7 +280,8 @@ def main(argv: list[str] | None = None) -> int:
             print(f"  {r['plan']}: unknown because {r['reasons']}")
     if sweep:
         print("\nScaling sweep\n")
-        print(table(sweep, ["plan", "objects", "verdict", "paths", "time_s", "solver_calls"]))
+        headers = ["plan", "objects", "verdict", "paths", "merges", "time_s", "solver_calls"]
+        print(table(sweep, headers))
     return 0
 
 

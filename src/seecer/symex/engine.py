@@ -68,6 +68,14 @@ class SymbolicError(CplError):
 
 NOT_HANDLED = object()
 _MISS = object()
+_UNBOUND = object()  # a variable a speculative side bound that was not bound before
+MERGES = "merges"  # the key of the merges of a search in the shared cache
+
+
+def merge_count(cache: dict) -> int:
+    """The branches merged in a search (distinct in the search tree), from the cache
+    its runs share (`SymbolicInterpreter(cache=...)`)."""
+    return len(cache.get(MERGES, ()))
 LIFT_LIMIT = 512
 
 
@@ -178,6 +186,9 @@ class SymbolicInterpreter(Interpreter):
         # While speculating: the failures met in the branch being evaluated, each
         # with its condition; settled where the merged branch ends (`_merged_if`).
         self._spec_failures: list[tuple[Failed, Expr]] = []
+        # While speculating: one undo log per side being evaluated (`_write`).
+        self._writes: list[dict[tuple[int, str], tuple[dict, str, Any]]] = []
+        self.merges = 0  # branches merged in this run (`merge_count`: in the search)
         self._fail_spans: dict[int, tuple[Any, Span | None]] = {}  # where failures were raised
         self._shapes = _Shapes()
 
@@ -324,30 +335,43 @@ class SymbolicInterpreter(Interpreter):
         return self.eval(branch, env)
 
     def _merged_if(self, test: Any, e: c.If, env: Env) -> Any:
-        """Both sides of a branch on a symbolic test as one value, when both only
-        compute a value and need no decision (see `seecer.symex.merge`)."""
-        memo = self.cache.setdefault("pure", {})
-        if not (merge.pure(e.then, self.program, memo) and merge.pure(e.else_, self.program, memo)):
-            return _MISS
+        """Both sides of a branch on a symbolic test as one path, when both only
+        compute values and assign variables and need no decision (see
+        `seecer.symex.merge`). Each side runs speculatively with an undo log of
+        its writes (`_set`); the environment is restored after each, then every
+        variable a side wrote gets its guarded value (`merge.joined`)."""
+        pure = self.cache.setdefault("pure", {})
+        if not (merge.pure(e.then, self.program, pure) and merge.pure(e.else_, self.program, pure)):
+            memo = self.cache.setdefault("mergeable", {})
+            if not (
+                merge.mergeable(e.then, self.program, memo)
+                and merge.mergeable(e.else_, self.program, memo)
+            ):
+                return _MISS
         outer = self._spec_failures
+        merges, steps = self.merges, self.trace.steps
         self.speculating += 1
         try:
-            self._spec_failures = []
-            then_value = self.eval(e.then, env)
-            then_failed = self._spec_failures
-            self._spec_failures = []
-            else_value = self.eval(e.else_, env)
+            then_value, then_writes, then_failed = self._side(e.then, env)
+            else_value, else_writes, else_failed = self._side(e.else_, env)
             if externals.find_opaque((then_value, else_value)) is not None:
-                return _MISS  # an external's value may be NIL: never an option of a merge
-            else_failed = self._spec_failures
+                raise merge.Unmergeable()  # an external's value may be NIL: never an option
             value = _value_of(merge.merged(test, then_value, else_value), "(if ...)")
-        except StepLimit:
-            raise
+            writes = self._joined(test, then_writes, else_writes)
+        except StepLimit:  # a side that loops (or grows a list) too far: split, as if
+            self.merges, self.trace.steps = merges, steps  # the side never ran
+            return _MISS
         except Exception:  # noqa: BLE001 - a side needs a decision or fails: split instead
+            self.merges = merges
             return _MISS
         finally:
             self.speculating -= 1
             self._spec_failures = outer
+        for target, name, joined in writes:
+            self._write(target, name, joined)
+        self.merges += 1
+        if not self.speculating:
+            self._count_merges(merges)
         failed = merge.guarded(test, then_failed, else_failed)
         if failed:
             if self.speculating:
@@ -355,6 +379,69 @@ class SymbolicInterpreter(Interpreter):
             else:
                 self._settle_failures(failed, "(if ...)", e.span)
         return value
+
+    def _side(self, branch: c.Expr, env: Env) -> tuple[Any, dict, list[tuple[Failed, Expr]]]:
+        """Evaluate one side speculatively: its value, what it wrote (key -> (target,
+        name, value before, value after)) and its failures; the writes are undone."""
+        log: dict[tuple[int, str], tuple[dict, str, Any]] = {}
+        self._writes.append(log)
+        self._spec_failures = []
+        try:
+            value = self.eval(branch, env)
+            after = {
+                key: (target, name, old, target.get(name, _UNBOUND))
+                for key, (target, name, old) in log.items()
+            }
+        finally:
+            self._writes.pop()
+            for target, name, old in log.values():
+                if old is _UNBOUND:
+                    target.pop(name, None)
+                else:
+                    target[name] = old
+        return value, after, self._spec_failures
+
+    def _joined(
+        self, test: Any, then_writes: dict, else_writes: dict
+    ) -> list[tuple[dict, str, Any]]:
+        """Every variable either side wrote, with its guarded value after the branch."""
+        out = []
+        for key in {**then_writes, **else_writes}:
+            target, name, old, _ = then_writes.get(key) or else_writes[key]
+            then_v = then_writes[key][3] if key in then_writes else old
+            else_v = else_writes[key][3] if key in else_writes else old
+            if then_v is old and else_v is old:
+                continue
+            if _UNBOUND in (then_v, else_v) or externals.find_opaque((then_v, else_v)):
+                raise merge.Unmergeable()  # bound on one side only; or opaque
+            out.append((target, name, _value_of(merge.joined(test, then_v, else_v), name)))
+        return out
+
+    def _set(self, e: c.SetVar, env: Env) -> Any:
+        value = self.eval(e.expr, env)
+        frame = env.find(e.name)
+        self._write(frame.vars if frame is not None else self.globals, e.name, value)
+        return value
+
+    def _write(self, target: dict, name: str, value: Any) -> None:
+        """Assign a variable; inside a speculative side the value it had is logged
+        first (once per side), so the side can be undone."""
+        if self._writes:
+            log = self._writes[-1]
+            key = (id(target), name)
+            if key not in log:
+                log[key] = (target, name, target.get(name, _UNBOUND))
+        target[name] = value
+
+    def _count_merges(self, before: int) -> None:
+        """Note the branches merged since `before` in the search-wide set of merges,
+        each named by the path's decisions so far and its rank in the run (a run
+        replays its path's prefix: a merge there is counted once)."""
+        path = getattr(self.oracle, "path", None)
+        prefix = path.choices() if path is not None else ()
+        seen = self.cache.setdefault(MERGES, set())
+        for rank in range(before + 1, self.merges + 1):
+            seen.add((prefix, rank))
 
     def _loop(self, e: c.Loop, env: Env) -> Any:
         while self._truthy(self.eval(e.test, env), e.test.span):

@@ -12,6 +12,13 @@ with a symbolic pose instead of one path per pose.
 dynamic half: a branch that would need a decision of its own, or fails, is not
 merged (the path splits as before, so an error is only raised where it can
 really happen).
+
+`mergeable` is the wider static test for sides that also assign variables
+(`setq`/`setf` of a variable, loops, blocks): the interpreter runs each side
+speculatively with an undo log of its writes, restores the environment after
+each, and joins the two by giving every written variable a guarded value (the
+side's value under the side's condition, `joined`): a value summary in the
+sense of MultiSE (Sen et al., FSE 2015), never an if-then-else over states.
 """
 
 from __future__ import annotations
@@ -68,6 +75,55 @@ def _pure(e: c.Expr, program: c.Program, memo: dict[int, bool]) -> bool:
     return False  # set, loop, block/return, perform, plan forms, fail, print
 
 
+def mergeable(e: c.Expr, program: c.Program, memo: dict[int, bool]) -> bool:
+    """Does evaluating `e` do nothing but compute values and assign variables (no
+    perform, no plan form, no print, no external or impure call, no call of a function value)?
+    Loops and blocks qualify: a loop test that is symbolic, or a `return-from`
+    that leaves the side, is refused where it happens (the branch then splits)."""
+    key = id(e)
+    known = memo.get(key)
+    if known is not None:
+        return known
+    memo[key] = False  # a recursive call does not qualify: it might not terminate
+    result = _mergeable(e, program, memo)
+    memo[key] = result
+    return result
+
+
+def _mergeable(e: c.Expr, program: c.Program, memo: dict[int, bool]) -> bool:
+    def ok(x: c.Expr) -> bool:
+        return mergeable(x, program, memo)
+
+    if isinstance(e, _VALUE_FORMS):
+        return True
+    if isinstance(e, c.SetVar):
+        return ok(e.expr)
+    if isinstance(e, c.If):
+        return ok(e.test) and ok(e.then) and ok(e.else_)
+    if isinstance(e, c.Seq):
+        return all(ok(x) for x in e.exprs)
+    if isinstance(e, c.Let):
+        return all(ok(x) for _, x in e.bindings) and ok(e.body)
+    if isinstance(e, c.Block):
+        return ok(e.body)
+    if isinstance(e, c.ReturnFrom):
+        return ok(e.value)
+    if isinstance(e, c.Loop):
+        return ok(e.test) and ok(e.body) and ok(e.step)
+    if isinstance(e, c.Designator):
+        return all(ok(x) for _, x in e.props)
+    if isinstance(e, c.Call):
+        if not isinstance(e.fn, str) or not all(ok(a) for a in e.args):
+            return False
+        if e.fn in program.externals:
+            return False  # its value is opaque, a bound one may perform
+        fn = program.functions.get(e.fn)
+        if fn is None:
+            return e.fn not in IMPURE
+        return ok(fn.body) and all(ok(d) for _, d in fn.params.optional)
+    return False  # perform, plan forms, fail, print, apply, multiple values
+
+
 def options_of(value: Any) -> list[tuple[Any, Expr]]:
     """A value as (plain value, condition) options."""
     if isinstance(value, SymChoice):
@@ -84,6 +140,20 @@ def merged(test: Any, then_value: Any, else_value: Any) -> list[tuple[Any, Expr]
     out = [(v, conj((true_cond, cond))) for v, cond in options_of(then_value)]
     out += [(v, conj((false_cond, cond))) for v, cond in options_of(else_value)]
     return out + failures
+
+
+def joined(test: Any, then_value: Any, else_value: Any) -> list[tuple[Any, Expr]]:
+    """The options of a variable after `(if test ...)` from its value at the end of
+    each side (a side that did not assign it leaves the value it had); the test
+    must have no failure option (the branch splits on such a test)."""
+    if failures_of(test):
+        raise Unmergeable()
+    return merged(test, then_value, else_value)
+
+
+def failures_of(test: Any) -> list[tuple[Any, Expr]]:
+    """The failure options of a symbolic test value."""
+    return _test_conditions(test)[2]
 
 
 def guarded(
