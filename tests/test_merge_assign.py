@@ -59,7 +59,8 @@ def _both(plan: Path, env: Path, *flags: str) -> tuple[dict, dict]:
 def _merges(plan: Path, env: Path, merge_on: bool = True) -> int:
     """The branches merged in the search (`merge_count`)."""
     options = PlanOptions(merge=merge_on, all=True)
-    verifier = PlanVerifier(load_plan(str(plan)), load_domain(str(env)), Binding.load(None), options)
+    program, dom = load_plan(str(plan)), load_domain(str(env))
+    verifier = PlanVerifier(program, dom, Binding.load(None), options)
     verifier.run()
     return merge_count(verifier._native_cache)
 
@@ -82,7 +83,7 @@ def test_mergeable_forms(tmp_path: Path) -> None:
         "          (if a (loops 3) 5)\n"
         "          (if a (funcall f) 6)\n"
         "          (if a (print x) 7)\n"
-        "          (if a (cpl:fail \"no\") 8)\n"
+        '          (if a (cpl:fail "no") 8)\n'
         "          (if a (let ((y 1)) (setq y 2) (+ y x)) :k))))\n"
     )
     program = load_plan(str(plan))
@@ -156,7 +157,8 @@ def test_an_unsafe_environment_is_still_unsafe(tmp_path: Path) -> None:
     """The same plan against a goal the merged value cannot meet on every input."""
     plan = tmp_path / "p.lisp"
     plan.write_text(ASSIGN_THEN_PERFORM.format(dirty="clean", clean="left"))
-    env = _vacuum_env(tmp_path, NO_CLEAN_WHEN_CLEAN + "goal AllClean: [room] !HoldsAt(Dirty(room),End).\n")
+    all_clean = "goal AllClean: [room] !HoldsAt(Dirty(room),End).\n"
+    env = _vacuum_env(tmp_path, NO_CLEAN_WHEN_CLEAN + all_clean)
     merged, split = _both(plan, env)
     assert (merged["verdict"], merged["paths"], split["paths"]) == ("unsafe", 1, 2)
     assert _failing(merged) == {"AllClean"}
@@ -196,6 +198,9 @@ def _look_plan(tmp_path: Path, body: str, looks: int = 1) -> Path:
     return plan
 
 
+COND = "(cond ((eq ?p :a) (setf ?q :b)) ((eq ?p :b) (setf ?q :c)) (t (setf ?q {last})))"
+
+
 @pytest.mark.parametrize(
     "body,verdict,merged_paths,split_paths",
     [
@@ -204,13 +209,23 @@ def _look_plan(tmp_path: Path, body: str, looks: int = 1) -> Path:
         ("(when (eq ?p :c) (setf ?q :a))", "unsafe", 1, 2),
         ("(unless (eq ?p :b) (setf ?n 1) (setf ?q ?p))", "unsafe", 1, 3),
         # cond and case with several clauses, each assigning
-        ("(cond ((eq ?p :a) (setf ?q :b)) ((eq ?p :b) (setf ?q :c)) (t (setf ?q :b)))", "safe", 1, 3),
-        ("(cond ((eq ?p :a) (setf ?q :b)) ((eq ?p :b) (setf ?q :c)) (t (setf ?q :a)))", "unsafe", 1, 3),
+        (COND.format(last=":b"), "safe", 1, 3),
+        (COND.format(last=":a"), "unsafe", 1, 3),
         ("(case ?p (:a (setf ?q :c)) (:b (setf ?q :b)) (otherwise (setf ?q :a)))", "unsafe", 1, 3),
         # several variables, and a value read back inside the side
-        ("(if (eq ?p :a) (progn (setf ?n 1) (setf ?q (if (= ?n 1) :c :a))) (setf ?n 2))", "safe", 1, 2),
+        (
+            "(if (eq ?p :a) (progn (setf ?n 1) (setf ?q (if (= ?n 1) :c :a))) (setf ?n 2))",
+            "safe",
+            1,
+            2,
+        ),
         # a let inside a side, and a loop with a concrete bound
-        ("(if (eq ?p :a) (let ((x :c)) (setf ?q x)) (dotimes (i 2) (setf ?n (+ ?n i))))", "safe", 1, 2),
+        (
+            "(if (eq ?p :a) (let ((x :c)) (setf ?q x)) (dotimes (i 2) (setf ?n (+ ?n i))))",
+            "safe",
+            1,
+            2,
+        ),
     ],
 )
 def test_small_plans_merge_exactly(tmp_path, body, verdict, merged_paths, split_paths) -> None:

@@ -70,13 +70,13 @@ NOT_HANDLED = object()
 _MISS = object()
 _UNBOUND = object()  # a variable a speculative side bound that was not bound before
 MERGES = "merges"  # the key of the merges of a search in the shared cache
+LIFT_LIMIT = 512
 
 
 def merge_count(cache: dict) -> int:
     """The branches merged in a search (distinct in the search tree), from the cache
     its runs share (`SymbolicInterpreter(cache=...)`)."""
     return len(cache.get(MERGES, ()))
-LIFT_LIMIT = 512
 
 
 # Natives that only move values around: symbolic arguments pass through.
