@@ -266,6 +266,19 @@ def test_a_closure_made_in_a_side_sees_its_own_side(tmp_path: Path) -> None:
     assert (merged["verdict"], _failing(merged)) == ("unsafe", {"NeverA"})
 
 
+def test_a_fluent_set_in_a_side_is_not_merged(tmp_path: Path) -> None:
+    """`(setf (cpl:value fl) ...)` changes the fluent object in place: no undo log
+    can take it back, so the branch splits (merged, the other side would see it and
+    the plan would wrongly be Safe)."""
+    body = (
+        "(let ((fl (cpl:make-fluent :name :f :value :a)))\n"
+        "      (if (eq ?p :a) (setf (cpl:value fl) :c) nil)\n"
+        "      (setf ?q (cpl:value fl)))"
+    )
+    merged, split = _both(_look_plan(tmp_path, body), _look_env(tmp_path, NEVER_A))
+    assert (merged["verdict"], _failing(merged)) == ("unsafe", {"NeverA"})
+
+
 # ------------------------------------------------------------ a side that assigns, then fails
 
 

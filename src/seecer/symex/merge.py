@@ -29,6 +29,10 @@ from seecer.cpl import core as c
 from seecer.cpl.lispnatives import IMPURE
 from seecer.symex.values import FALSE, TRUE, Expr, Failed, SymBool, SymChoice, conj, disj, negation
 
+# Natives that change an object in place (a speculative side could not be undone):
+# those `IMPURE` names, and setting a CRAM fluent's value.
+_MUTATING = IMPURE | {"%SETF-VALUE"}
+
 # Forms whose evaluation only computes a value from their parts.
 _VALUE_FORMS = (c.Const, c.VarRef, c.FunctionRef, c.Lambda)
 
@@ -68,7 +72,7 @@ def _pure(e: c.Expr, program: c.Program, memo: dict[int, bool]) -> bool:
             return False
         fn = program.functions.get(e.fn)
         if fn is None:
-            return e.fn not in IMPURE  # a native (a function of its arguments) or DEC function
+            return e.fn not in _MUTATING  # a native (a function of its arguments) or DEC function
         return pure(fn.body, program, memo) and all(
             pure(d, program, memo) for _, d in fn.params.optional
         )
@@ -119,7 +123,7 @@ def _mergeable(e: c.Expr, program: c.Program, memo: dict[int, bool]) -> bool:
             return False  # its value is opaque, a bound one may perform
         fn = program.functions.get(e.fn)
         if fn is None:
-            return e.fn not in IMPURE
+            return e.fn not in _MUTATING
         return ok(fn.body) and all(ok(d) for _, d in fn.params.optional)
     return False  # perform, plan forms, fail, print, apply, multiple values
 
