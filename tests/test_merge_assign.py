@@ -298,10 +298,33 @@ def test_a_side_that_fails_reports_the_error_where_it_happens(tmp_path: Path) ->
     (cx,) = merged["counterexamples"]
     (violation,) = cx["violations"]
     assert violation["property"] == "NoRuntimeError"
-    assert "+" in violation.get("message", json.dumps(violation))
+    assert "+: not a number: :B" in violation["detail"]
     # the error's input: the look returned B, nothing else
     text = json.dumps(cx)
     assert "ReturnVal(B)" in text and "ReturnVal(A)" not in text and "ReturnVal(C)" not in text
+
+
+def test_the_first_error_of_a_side_is_the_one_reported(tmp_path: Path) -> None:
+    """Two failures in one side whose inputs overlap (look = C fails both `+` and
+    `car`): where both could happen, only the first is raised, as the split run
+    raises it; the later one is noted only where the first does not happen."""
+    body = (
+        "(let ((?v (if (eq ?p :a) 1 ?p)) (?w (if (eq ?p :c) 5 '(1))) (?m 0))\n"
+        "      (if (eq ?p :a) (setf ?n 5) (progn (setf ?n (+ ?v 1)) (setf ?m (car ?w)))))"
+    )
+    merged, split = _both(_look_plan(tmp_path, body), _look_env(tmp_path, NEVER_A))
+
+    def errors(data: dict) -> set[tuple]:
+        return {
+            (tuple(cx["initial_state"]), v["detail"])
+            for cx in data["counterexamples"]
+            for v in cx["violations"]
+        }
+
+    assert errors(merged) == errors(split)
+    assert len(errors(merged)) == 2  # + on B and + on C; never CAR
+    assert not any("CAR" in d for _, d in errors(merged))
+    assert (merged["paths"], split["paths"]) == (3, 3)
 
 
 # ------------------------------------------------------------ every example plan

@@ -251,10 +251,18 @@ class SymbolicInterpreter(Interpreter):
                 raise merge.Unmergeable()
             self._raise(self._which_failure(failed, value.origin, span), span)
         if self.speculating:
-            self._spec_failures.extend(failed)
+            self._note_failures(failed)
         else:
             self._settle_failures(failed, value.origin, span)
         return _value_of(rest, value.origin)
+
+    def _note_failures(self, failed: list[tuple[Failed, Expr]]) -> None:
+        """Note failures met while speculating, each only where no failure noted
+        before it in the side happens (the first one met is the one raised)."""
+        if self._spec_failures:
+            earlier = negation(disj(cond for _, cond in self._spec_failures))
+            failed = [(v, conj((cond, earlier))) for v, cond in failed]
+        self._spec_failures.extend((v, cond) for v, cond in failed if cond is not FALSE)
 
     def _settle_failures(
         self, failed: list[tuple[Failed, Expr]], origin: str, span: Span | None
@@ -375,7 +383,7 @@ class SymbolicInterpreter(Interpreter):
         failed = merge.guarded(test, then_failed, else_failed)
         if failed:
             if self.speculating:
-                self._spec_failures.extend(failed)
+                self._note_failures(failed)
             else:
                 self._settle_failures(failed, "(if ...)", e.span)
         return value
