@@ -266,6 +266,16 @@ def test_a_closure_made_in_a_side_sees_its_own_side(tmp_path: Path) -> None:
     assert (merged["verdict"], _failing(merged)) == ("unsafe", {"NeverA"})
 
 
+def test_a_side_that_loops_forever_splits(tmp_path: Path) -> None:
+    """The step limit met while speculating is not the path's: the branch splits,
+    the looping side is cut, the other side goes on (Unknown, as when split)."""
+    body = "(if (eq ?p :a) (loop (setf ?n (+ ?n 1))) (setf ?q :c))"
+    merged, split = _both(
+        _look_plan(tmp_path, body), _look_env(tmp_path, NEVER_A), "--max-steps", "5000"
+    )
+    assert (merged["verdict"], merged["paths"], split["paths"]) == ("unknown", 2, 2)
+
+
 def test_a_fluent_set_in_a_side_is_not_merged(tmp_path: Path) -> None:
     """`(setf (cpl:value fl) ...)` changes the fluent object in place: no undo log
     can take it back, so the branch splits (merged, the other side would see it and

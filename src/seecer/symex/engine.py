@@ -18,7 +18,7 @@ from typing import Any, Protocol
 
 from seecer.cpl import core as c
 from seecer.cpl.errors import CplError, StepLimit
-from seecer.cpl.interp import CplFailure, Env, Interpreter, Performed
+from seecer.cpl.interp import POLL_STEPS, CplFailure, Env, Interpreter, Performed
 from seecer.cpl.lispnatives import PASS_THROUGH
 from seecer.cpl.values import DesignatorValue, Pose, Vec3
 from seecer.errors import Span
@@ -71,6 +71,11 @@ _MISS = object()
 _UNBOUND = object()  # a variable a speculative side bound that was not bound before
 MERGES = "merges"  # the key of the merges of a search in the shared cache
 LIFT_LIMIT = 512
+
+
+def _opaque(*values: Any) -> bool:
+    """Does one of the values hold an external's opaque value?"""
+    return externals.find_opaque(values) is not None
 
 
 def merge_count(cache: dict) -> int:
@@ -368,6 +373,7 @@ class SymbolicInterpreter(Interpreter):
             writes = self._joined(test, then_writes, else_writes)
         except StepLimit:  # a side that loops (or grows a list) too far: split, as if
             self.merges, self.trace.steps = merges, steps  # the side never ran
+            self._check_at = min(self._check_at, steps + POLL_STEPS)  # poll on time
             return _MISS
         except Exception:  # noqa: BLE001 - a side needs a decision or fails: split instead
             self.merges = merges
@@ -420,7 +426,7 @@ class SymbolicInterpreter(Interpreter):
             else_v = else_writes[key][3] if key in else_writes else old
             if then_v is old and else_v is old:
                 continue
-            if _UNBOUND in (then_v, else_v) or externals.find_opaque((then_v, else_v)):
+            if then_v is _UNBOUND or else_v is _UNBOUND or _opaque(then_v, else_v):
                 raise merge.Unmergeable()  # bound on one side only; or opaque
             out.append((target, name, _value_of(merge.joined(test, then_v, else_v), name)))
         return out
