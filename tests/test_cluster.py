@@ -28,6 +28,7 @@ from hypothesis import strategies as st
 from test_symex_search import _signature, _tree_runner  # one random-tree oracle
 
 from seecer.cli import main
+from seecer.errors import SeecerError
 from seecer.symex.search import Decision, Limits, PathEnd, explore, untried
 from seecer.verify import cluster
 from seecer.verify.parallel import merge_tree
@@ -99,7 +100,7 @@ def test_cluster_addresses() -> None:
     assert cluster.parse_spec("local:3").workers == 3
     assert cluster.parse_spec("tcp://127.0.0.1:8786").address == "tcp://127.0.0.1:8786"
     for bad in ("local:0", "local:x", "127.0.0.1:8786", "tcp://nohost", "http://h:1"):
-        with pytest.raises(cluster.SeecerError):
+        with pytest.raises(SeecerError):
             cluster.parse_spec(bad)
 
 
