@@ -590,11 +590,15 @@ def test_shopping_demo_written_with_common_lisp_constructs(name: str, safe: bool
     dom = load_domain(str(SUPER / "shopping.e"))
     binding = Binding.load(str(SUPER / "binding.toml"))
 
-    def verify(path: str):
-        return PlanVerifier(load_plan(path), dom, binding, PlanOptions()).run()
+    def verify(path: str, merge: bool = True):
+        return PlanVerifier(load_plan(path), dom, binding, PlanOptions(merge=merge)).run()
 
     original = verify(str(SUPER / name))
-    rewritten = verify(_rewritten(name, tmp_path))
+    rewritten_path = _rewritten(name, tmp_path)
+    rewritten = verify(rewritten_path)
     assert rewritten.verdict is (Verdict.SAFE if safe else Verdict.UNSAFE)
     assert rewritten.verdict is original.verdict
+    # Merging depends on the shape of the code (the rewritten plan's branches that
+    # assign merge where the original's perform); without it, the same search.
+    original, rewritten = (verify(p, merge=False) for p in (str(SUPER / name), rewritten_path))
     assert (rewritten.paths, rewritten.solver_calls) == (original.paths, original.solver_calls)
