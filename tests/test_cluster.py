@@ -351,12 +351,11 @@ def test_a_worker_killed_during_the_run_changes_nothing(client) -> None:
 
 
 def test_stopping_at_the_first_counterexample_leaves_no_task(client) -> None:
-    """Shelf Filling mutant 2 fails on its first path (6th before branches that
-    assign were merged; --first); the tasks after it end."""
+    """Shelf Filling mutant 2 fails on its 6th path (--first); the tasks after it end."""
     plan, env = SUPER / "shelf_filling_mod2.lisp", SUPER / "shelf_filling.e"
     one = _sequential(plan, env, first=True)
     result, stats = _on_cluster(client, plan, env, first=True)
-    assert result.verdict is Verdict.UNSAFE and result.paths == one.paths == 1
+    assert result.verdict is Verdict.UNSAFE and result.paths == one.paths == 6
     assert not result.exploration.complete  # stopped early, as the sequential search
     assert _answer(result) == _answer(one)
     _idle(client)

@@ -37,7 +37,7 @@ VAC_ENV = VAC / "vacuum_plan.e"
 def _verify(*args: str) -> tuple[int, dict]:
     out = io.StringIO()
     with redirect_stdout(out):
-        code = main(["verify", *args, "--json"])
+        code = main(["verify", *args, "--json", "--merge-assignments"])
     text = out.getvalue()
     return code, json.loads(text) if text.strip() else {}
 
@@ -58,7 +58,7 @@ def _both(plan: Path, env: Path, *flags: str) -> tuple[dict, dict]:
 
 def _merges(plan: Path, env: Path, merge_on: bool = True) -> int:
     """The branches merged in the search (`merge_count`)."""
-    options = PlanOptions(merge=merge_on, all=True)
+    options = PlanOptions(merge=merge_on, all=True, merge_assignments=True)
     program, dom = load_plan(str(plan)), load_domain(str(env))
     verifier = PlanVerifier(program, dom, Binding.load(None), options)
     verifier.run()
@@ -373,7 +373,7 @@ def test_every_example_plan_merged_equals_split(plan: str) -> None:
     path = EXAMPLES / plan
     out = {}
     for merge_on in (True, False):
-        r = seecer.verify_plan(path, _env_for(path), merge=merge_on).result
+        r = seecer.verify_plan(path, _env_for(path), merge=merge_on, merge_assignments=True).result
         failing = {v.property for cx in r.counterexamples for v in cx.counterexample.violations}
         out[merge_on] = (r.verdict, failing, r.paths)
     assert out[True][:2] == out[False][:2], out

@@ -186,6 +186,7 @@ def verify_plan(
     solver: str = "cadical153",
     jobs: int = 1,
     merge: bool = True,
+    merge_assignments: bool = False,
     include_dirs: Sequence[PathLike] = (),
     search: str = "dfs",
 ) -> PlanReport:
@@ -215,6 +216,7 @@ def verify_plan(
             setattr(options, name, value)
     options.timeout, options.backend, options.solver = timeout, backend, solver
     options.jobs, options.merge = jobs, merge
+    options.merge_assignments = merge_assignments
     options.search = _search(search, jobs)
     if binding is None and env_path:
         beside = Path(env_path).resolve().parent / "binding.toml"

@@ -205,6 +205,7 @@ def _verify(args: argparse.Namespace) -> int:
         solver=args.solver,
         jobs=_jobs(args.jobs, args.backend),
         merge=not args.no_merge,
+        merge_assignments=args.merge_assignments,
         allow_failure=args.allow_failure,
         search=args.search,
     )

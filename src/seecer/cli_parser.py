@@ -214,6 +214,12 @@ def build_parser(
         action="store_true",
         help="split the path at every symbolic branch and perform (slower; for comparison)",
     )
+    ver.add_argument(
+        "--merge-assignments",
+        action="store_true",
+        help="also merge branches whose sides assign variables into guarded values (exact; "
+        "off by default: on Table 1 it keeps the path counts and costs more solver time)",
+    )
     _add_html(ver)
     add_max_instances(ver)
     ver.set_defaults(func=handlers["verify"])

@@ -159,6 +159,7 @@ class SymbolicInterpreter(Lifting, Interpreter):
         self.speculating = 0  # inside a branch evaluated for merging: no decisions
         self.opaque_calls = 0  # calls of externals so far in this run (numbers their values)
         self.merge_branches = True
+        self.merge_assignments = True  # also branches whose sides assign variables
         # While speculating: the failures met in the branch being evaluated, each
         # with its condition; settled where the merged branch ends (`_merged_if`).
         self._spec_failures: list[tuple[Failed, Expr]] = []
@@ -326,6 +327,8 @@ class SymbolicInterpreter(Lifting, Interpreter):
         variable a side wrote gets its guarded value (`merge.joined`)."""
         pure = self.cache.setdefault("pure", {})
         if not (merge.pure(e.then, self.program, pure) and merge.pure(e.else_, self.program, pure)):
+            if not self.merge_assignments:
+                return _MISS
             memo = self.cache.setdefault("mergeable", {})
             if not (
                 merge.mergeable(e.then, self.program, memo)

@@ -311,6 +311,7 @@ class PlanVerifier:
             self.program, self.world, self.brancher, self.options.max_steps, self._native_cache
         )
         interp.merge_branches = self.options.merge
+        interp.merge_assignments = self.options.merge and self.options.merge_assignments
         interp.poll = self.budget.check
         try:
             try:
