@@ -41,17 +41,23 @@ class Unmergeable(Exception):
     """Raised inside a speculative branch: it needs a decision, or it failed."""
 
 
-def pure(e: c.Expr, program: c.Program, memo: dict[int, bool]) -> bool:
-    """Does evaluating `e` only compute a value (calls to pure natives and to
-    non-recursive pure user functions included)?"""
+def _memoized(e: c.Expr, program: c.Program, memo: dict[int, bool], check) -> bool:
+    """`check(e, program, memo)`, once per expression; while it runs, `e` counts as
+    failing the check, so a recursive call does not qualify (it might not terminate)."""
     key = id(e)
     known = memo.get(key)
     if known is not None:
         return known
-    memo[key] = False  # a recursive call is not pure: it might not terminate
-    result = _pure(e, program, memo)
+    memo[key] = False
+    result = check(e, program, memo)
     memo[key] = result
     return result
+
+
+def pure(e: c.Expr, program: c.Program, memo: dict[int, bool]) -> bool:
+    """Does evaluating `e` only compute a value (calls to pure natives and to
+    non-recursive pure user functions included)?"""
+    return _memoized(e, program, memo, _pure)
 
 
 def _pure(e: c.Expr, program: c.Program, memo: dict[int, bool]) -> bool:
@@ -84,14 +90,7 @@ def mergeable(e: c.Expr, program: c.Program, memo: dict[int, bool]) -> bool:
     perform, no plan form, no print, no external or impure call, no call of a function value)?
     Loops and blocks qualify: a loop test that is symbolic, or a `return-from`
     that leaves the side, is refused where it happens (the branch then splits)."""
-    key = id(e)
-    known = memo.get(key)
-    if known is not None:
-        return known
-    memo[key] = False  # a recursive call does not qualify: it might not terminate
-    result = _mergeable(e, program, memo)
-    memo[key] = result
-    return result
+    return _memoized(e, program, memo, _mergeable)
 
 
 def _mergeable(e: c.Expr, program: c.Program, memo: dict[int, bool]) -> bool:
