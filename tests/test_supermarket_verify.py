@@ -53,11 +53,13 @@ def test_shopping_demo_paths_and_plan_trace() -> None:
     # by y, torso by z): 12 * 11 distinct paths. Merged, only the branches that
     # assign or perform split it: the arm (`setf`) by the sign of y, and on that
     # side whether the article is far out (a `when` going to the side grasp pose):
-    # four cases per article, 4 * 4 paths.
+    # four cases per article, 4 * 4 paths (the paper's count). Merging those too
+    # (the arm a guarded value, the side pose a padded timepoint): one path.
     assert verify("shopping_demo.lisp", "shopping.e", merge=False).paths == 132
+    values_only = verify("shopping_demo.lisp", "shopping.e", merge_assignments=False)
+    assert (values_only.verdict, values_only.paths) == (Verdict.SAFE, 16)
     merged = verify("shopping_demo.lisp", "shopping.e")
-    assert merged.verdict is Verdict.SAFE
-    assert merged.paths == 16  # the paper's count
+    assert (merged.verdict, merged.paths) == (Verdict.SAFE, 1)
 
 
 def test_mutant_counterexample_shows_the_wrong_pose() -> None:

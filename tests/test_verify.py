@@ -17,7 +17,7 @@ VAC = ROOT / "examples" / "vacuum"
 ENV = VAC / "vacuum_plan.e"
 
 PLANS = {
-    "vacuum.lisp": ("safe", 4, None),
+    "vacuum.lisp": ("safe", 1, None),  # 4 split (the paper's count): merged, one
     "vacuum_mutant_blind.lisp": ("unsafe", None, "NoCleanWhenClean"),
     "vacuum_mutant_inverted.lisp": ("unsafe", None, None),
     "vacuum_mutant_no_second_clean.lisp": ("unsafe", None, "AllClean"),
@@ -80,12 +80,30 @@ def test_only_goal_on_the_safe_plan(capsys) -> None:
     code, data = verify_json(
         capsys, str(VAC / "vacuum.lisp"), "--env", str(ENV), "--only", "AllClean"
     )
+    assert (code, data["verdict"], data["paths"]) == (0, "safe", 1)
+    # Without merging the branches that perform (`unless` dirty: clean): the
+    # paper's four paths, one per initial dirt.
+    code, data = verify_json(
+        capsys,
+        str(VAC / "vacuum.lisp"),
+        "--env",
+        str(ENV),
+        "--only",
+        "AllClean",
+        "--no-merge-assignments",
+    )
     assert (code, data["verdict"], data["paths"]) == (0, "safe", 4)
 
 
 def test_limits_give_unknown_never_safe(capsys) -> None:
     code, data = verify_json(
-        capsys, str(VAC / "vacuum.lisp"), "--env", str(ENV), "--max-paths", "2"
+        capsys,
+        str(VAC / "vacuum.lisp"),
+        "--env",
+        str(ENV),
+        "--max-paths",
+        "2",
+        "--no-merge-assignments",
     )
     assert (code, data["verdict"]) == (3, "unknown")
     assert any("path limit" in r for r in data["reasons"])

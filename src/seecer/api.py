@@ -186,7 +186,8 @@ def verify_plan(
     solver: str = "cadical153",
     jobs: int = 1,
     merge: bool = True,
-    merge_assignments: bool = False,
+    merge_assignments: bool = True,
+    merge_all: bool = False,
     include_dirs: Sequence[PathLike] = (),
     search: str = "dfs",
 ) -> PlanReport:
@@ -216,7 +217,7 @@ def verify_plan(
             setattr(options, name, value)
     options.timeout, options.backend, options.solver = timeout, backend, solver
     options.jobs, options.merge = jobs, merge
-    options.merge_assignments = merge_assignments
+    options.merge_assignments, options.merge_all = merge_assignments, merge_all
     options.search = _search(search, jobs)
     if binding is None and env_path:
         beside = Path(env_path).resolve().parent / "binding.toml"

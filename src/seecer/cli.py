@@ -205,7 +205,8 @@ def _verify(args: argparse.Namespace) -> int:
         solver=args.solver,
         jobs=_jobs(args.jobs, args.backend),
         merge=not args.no_merge,
-        merge_assignments=args.merge_assignments,
+        merge_assignments=not args.no_merge_assignments,
+        merge_all=args.merge_assignments,
         allow_failure=args.allow_failure,
         search=args.search,
     )

@@ -217,8 +217,14 @@ def build_parser(
     ver.add_argument(
         "--merge-assignments",
         action="store_true",
-        help="also merge branches whose sides assign variables into guarded values (exact; "
-        "off by default: on Table 1 it keeps the path counts and costs more solver time)",
+        help="merge every branch whose sides assign variables or perform, even where the "
+        "merge heuristic splits (a variable the plan decides on later); merging them where "
+        "it pays is the default",
+    )
+    ver.add_argument(
+        "--no-merge-assignments",
+        action="store_true",
+        help="merge only branches that compute a value, and symbolic performs (for comparison)",
     )
     _add_html(ver)
     add_max_instances(ver)

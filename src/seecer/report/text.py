@@ -50,7 +50,10 @@ def _plan_lines(cx: Any) -> list[str]:
             if step.source:
                 out.append(f"      {step.source}")
     if cx.actions:
-        acts = "; ".join(f"{t}: {', '.join(evs)}" for t, evs in sorted(cx.actions.items()))
+        acts = "; ".join(
+            f"{t}: {', '.join(evs) or 'none (a merged branch side without it)'}"
+            for t, evs in sorted(cx.actions.items())
+        )
         out.append("  actions: " + acts)
     else:
         out.append("  actions: (none)")

@@ -21,7 +21,8 @@ from seecer.cpl.interp import POLL_STEPS, CplFailure, Env, Interpreter, Performe
 from seecer.cpl.lispnatives import PASS_THROUGH
 from seecer.cpl.values import DesignatorValue, Pose, Vec3
 from seecer.errors import Span
-from seecer.symex import externals, merge
+from seecer.symex import externals, merge, padding
+from seecer.symex.hot import hot_names
 from seecer.symex.lifting import (
     _STRUCTURAL,
     NOT_HANDLED,
@@ -60,6 +61,15 @@ class SymWorld(Protocol):
         ...
 
     def call_function(self, name: str, args: list[Any], span: Span | None) -> Any: ...
+
+    def performed_value(self, step: int) -> Any:
+        """What a perform at `step` returns (it depends on the step only)."""
+        ...
+
+    def perform_steps(self, pendings: list[padding.PendingPerform]) -> bool:
+        """The timepoints of a merged branch whose sides perform (`padding`); False
+        when they cannot be taken as they are (nothing is done: the branch splits)."""
+        ...
 
 
 class SymbolicError(CplError):
@@ -160,11 +170,15 @@ class SymbolicInterpreter(Lifting, Interpreter):
         self.opaque_calls = 0  # calls of externals so far in this run (numbers their values)
         self.merge_branches = True
         self.merge_assignments = True  # also branches whose sides assign variables
+        self.merge_performs = False  # also sides that perform (the world must allow it)
+        self.merge_heuristic = True  # not branches that write a variable decided on later
         # While speculating: the failures met in the branch being evaluated, each
         # with its condition; settled where the merged branch ends (`_merged_if`).
         self._spec_failures: list[tuple[Failed, Expr]] = []
         # While speculating: one undo log per side being evaluated (`_write`).
         self._writes: list[dict[tuple[int, str], tuple[dict, str, Any]]] = []
+        # While speculating: one log of performs per side being evaluated (`padding`).
+        self._performs: list[list[padding.PendingPerform]] = []
         self.merges = 0  # branches merged in this run (`merge_count`: in the search)
         self._fail_spans: dict[int, tuple[Any, Span | None]] = {}  # where failures were raised
         self._shapes = _Shapes()
@@ -321,30 +335,28 @@ class SymbolicInterpreter(Lifting, Interpreter):
 
     def _merged_if(self, test: Any, e: c.If, env: Env) -> Any:
         """Both sides of a branch on a symbolic test as one path, when both only
-        compute values and assign variables and need no decision (see
-        `seecer.symex.merge`). Each side runs speculatively with an undo log of
-        its writes (`_set`); the environment is restored after each, then every
-        variable a side wrote gets its guarded value (`merge.joined`)."""
-        pure = self.cache.setdefault("pure", {})
-        if not (merge.pure(e.then, self.program, pure) and merge.pure(e.else_, self.program, pure)):
-            if not self.merge_assignments:
-                return _MISS
-            memo = self.cache.setdefault("mergeable", {})
-            if not (
-                merge.mergeable(e.then, self.program, memo)
-                and merge.mergeable(e.else_, self.program, memo)
-            ):
-                return _MISS
+        compute values, assign variables and (where the world allows it) perform,
+        and need no decision (see `seecer.symex.merge`). Each side runs
+        speculatively with an undo log of its writes (`_set`) and a log of its
+        performs; the environment is restored after each, then every variable a
+        side wrote gets its guarded value (`merge.joined`) and the performs become
+        timepoints, the shorter side padded with empty ones (`padding.joined`)."""
+        if not self._may_merge(e):
+            return _MISS
         outer = self._spec_failures
-        merges, steps = self.merges, self.trace.steps
+        merges, steps, clock = self.merges, self.trace.steps, self.clock
         self.speculating += 1
         try:
-            then_value, then_writes, then_failed = self._side(e.then, env)
-            else_value, else_writes, else_failed = self._side(e.else_, env)
+            then_value, then_writes, then_failed, then_log = self._side(e.then, env)
+            else_value, else_writes, else_failed, else_log = self._side(e.else_, env)
             if externals.find_opaque((then_value, else_value)) is not None:
                 raise merge.Unmergeable()  # an external's value may be NIL: never an option
+            if (then_log or else_log) and (then_failed or else_failed):
+                raise merge.Unmergeable()  # a failure between performs: split
             value = _value_of(merge.merged(test, then_value, else_value), "(if ...)")
             writes = self._joined(test, then_writes, else_writes)
+            if self.merge_heuristic and any(name in self._hot() for _, name, _ in writes):
+                raise merge.Unmergeable()  # decided on later anyway: split here (`hot`)
         except StepLimit:  # a side that loops (or grows a list) too far: split, as if
             self.merges, self.trace.steps = merges, steps  # the side never ran
             self._check_at = min(self._check_at, steps + POLL_STEPS)  # poll on time
@@ -355,6 +367,10 @@ class SymbolicInterpreter(Lifting, Interpreter):
         finally:
             self.speculating -= 1
             self._spec_failures = outer
+            self.clock = clock
+        if (then_log or else_log) and not self._merged_performs(test, then_log, else_log):
+            self.merges = merges
+            return _MISS
         for target, name, joined in writes:
             self._write(target, name, joined)
         self.merges += 1
@@ -371,12 +387,57 @@ class SymbolicInterpreter(Lifting, Interpreter):
             note(e.span, merge.when_true(test))  # for reports: which side a model takes
         return value
 
-    def _side(self, branch: c.Expr, env: Env) -> tuple[Any, dict, list[tuple[Failed, Expr]]]:
+    def _hot(self) -> frozenset[str]:
+        hot = self.cache.get("hot")
+        if hot is None:
+            hot = self.cache["hot"] = hot_names(self.program)
+        return hot
+
+    def _may_merge(self, e: c.If) -> bool:
+        """Do the sides qualify statically (pure; else assigning; else performing)?"""
+        sides = (e.then, e.else_)
+        if all(merge.pure(x, self.program, self.cache.setdefault("pure", {})) for x in sides):
+            return True
+        if not self.merge_assignments:
+            return False
+        memo = self.cache.setdefault("mergeable", {})
+        if all(merge.mergeable(x, self.program, memo) for x in sides):
+            return True
+        memo = self.cache.setdefault("performing", {})
+        return self.merge_performs and all(merge.performing(x, self.program, memo) for x in sides)
+
+    def _merged_performs(
+        self, test: Any, then_log: list[padding.PendingPerform], else_log: list
+    ) -> bool:
+        """The sides' performs as the merged branch's timepoints: handed to the
+        enclosing side when speculating, else to the world (False: it refused)."""
+        start = self.clock
+        pendings = padding.joined(
+            start, merge.when_true(test), merge.when_false(test), then_log, else_log
+        )
+        if self.speculating:
+            self._performs[-1].extend(pendings)
+        elif self.sym_world.perform_steps(pendings):
+            for p in pendings:
+                shown = p.options[0][0] if p.options else {}
+                self.trace.performs.append(Performed(shown, p.step))
+        else:
+            return False
+        self.clock = start + len(pendings)
+        return True
+
+    def _side(
+        self, branch: c.Expr, env: Env
+    ) -> tuple[Any, dict, list[tuple[Failed, Expr]], list[padding.PendingPerform]]:
         """Evaluate one side speculatively: its value, what it wrote (key -> (target,
-        name, value before, value after)) and its failures; the writes are undone."""
+        name, value before, value after)), its failures and its performs; the writes
+        are undone and the clock is set back."""
         log: dict[tuple[int, str], tuple[dict, str, Any]] = {}
+        performs: list[padding.PendingPerform] = []
         self._writes.append(log)
+        self._performs.append(performs)
         self._spec_failures = []
+        clock = self.clock
         try:
             value = self.eval(branch, env)
             after = {
@@ -385,12 +446,14 @@ class SymbolicInterpreter(Lifting, Interpreter):
             }
         finally:
             self._writes.pop()
+            self._performs.pop()
+            self.clock = clock
             for target, name, old in log.values():
                 if old is _UNBOUND:
                     target.pop(name, None)
                 else:
                     target[name] = old
-        return value, after, self._spec_failures
+        return value, after, self._spec_failures, performs
 
     def _joined(
         self, test: Any, then_writes: dict, else_writes: dict
@@ -543,7 +606,27 @@ class SymbolicInterpreter(Lifting, Interpreter):
             raise ValueLimit(f"a list of {len(value)} elements", span)
         return value
 
+    def _perform_watched(self, e: c.Perform, env: Env) -> Any:
+        if self.speculating and self._monitors:
+            raise merge.Unmergeable()  # a monitor's body could run: split
+        return super()._perform_watched(e, env)
+
+    def _speculative_perform(self, e: c.Perform, env: Env) -> Any:
+        """A perform inside a side evaluated for merging: logged, not performed; only
+        a concrete designator qualifies (the options of a timepoint never overlap)."""
+        desig = self.eval(e.designator, env)
+        if not isinstance(desig, DesignatorValue) or leaves(desig) or not self._performs:
+            raise merge.Unmergeable()
+        if externals.find_opaque(desig) is not None:
+            raise merge.Unmergeable()
+        step = self.clock
+        self.clock += 1
+        self._performs[-1].append(padding.single(desig.to_plain(), step, e.span))
+        return self.sym_world.performed_value(step)
+
     def _perform(self, e: c.Perform, env: Env) -> Any:
+        if self.speculating:
+            return self._speculative_perform(e, env)
         desig = self._pin_externals(self.eval(e.designator, env), e.span)
         found = leaves(desig) if self.merge_branches else []
         if found:

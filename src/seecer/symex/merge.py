@@ -93,9 +93,27 @@ def mergeable(e: c.Expr, program: c.Program, memo: dict[int, bool]) -> bool:
     return _memoized(e, program, memo, _mergeable)
 
 
-def _mergeable(e: c.Expr, program: c.Program, memo: dict[int, bool]) -> bool:
+def performing(e: c.Expr, program: c.Program, memo: dict[int, bool]) -> bool:
+    """`mergeable`, and performs allowed too: a side that performs actions can be
+    merged with one that performs fewer when the environment cannot see an empty
+    timepoint (the shorter side is padded with empty ones; see `seecer.dec.stutter`).
+    Which performs qualify is decided where they run: a designator that is not
+    concrete, or a perform under a monitor, is refused there (the branch splits)."""
+    return _memoized(e, program, memo, _performing)
+
+
+def _performing(e: c.Expr, program: c.Program, memo: dict[int, bool]) -> bool:
+    return _mergeable(e, program, memo, performing)
+
+
+def _mergeable(e: c.Expr, program: c.Program, memo: dict[int, bool], rec=None) -> bool:
+    rec = rec or mergeable
+
     def ok(x: c.Expr) -> bool:
-        return mergeable(x, program, memo)
+        return rec(x, program, memo)
+
+    if isinstance(e, c.Perform) and rec is performing:
+        return ok(e.designator)
 
     if isinstance(e, _VALUE_FORMS):
         return True
@@ -173,6 +191,11 @@ def guarded(
 def when_true(test: Any) -> Expr:
     """The condition under which a merged branch's symbolic test is true."""
     return _test_conditions(test)[0]
+
+
+def when_false(test: Any) -> Expr:
+    """The condition under which a merged branch's symbolic test is false."""
+    return _test_conditions(test)[1]
 
 
 def _test_conditions(value: Any) -> tuple[Expr, Expr, list[tuple[Any, Expr]]]:

@@ -30,12 +30,14 @@ class PathStop(Exception):
 
 @dataclass
 class OpenTimepoint:
-    """The timepoint being built: its events with their conditions, and for each
-    perform the condition under which one of its options happens."""
+    """The timepoint being built: its events with their conditions, for each
+    perform the condition under which one of its options happens, and the
+    conditions under which no event happens (a merged branch's padding)."""
 
     step: int
     entries: list[tuple[Any, Expr]]
     defined: list[Expr]
+    empty: list[Expr] = field(default_factory=list)
 
 
 @dataclass

@@ -118,7 +118,13 @@ class PlanVerifier:
         self.open = OpenProperties(names, shrinking=not options.all and not options.first)
         self.checker = PropertyChecker(dom, self.store, self.open)
         self.world = PlanWorld(
-            dom, self.mapper, self.store, self.checker, self.safety, options.max_depth
+            dom,
+            self.mapper,
+            self.store,
+            self.checker,
+            self.safety,
+            options.max_depth,
+            self.properties,
         )
         self.brancher = Brancher(self.store, self.world.close_timepoint, _show_plan_value)
         self.world.brancher = self.brancher
@@ -312,6 +318,9 @@ class PlanVerifier:
         )
         interp.merge_branches = self.options.merge
         interp.merge_assignments = self.options.merge and self.options.merge_assignments
+        # --all reports a counterexample per path: a merged path would stop at its first
+        interp.merge_performs = interp.merge_assignments and not self.options.all and self.world.pads()
+        interp.merge_heuristic = not self.options.merge_all
         interp.poll = self.budget.check
         try:
             try:

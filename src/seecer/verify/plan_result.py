@@ -31,9 +31,11 @@ class PlanOptions:
     jobs: int = 1  # worker processes for the path search (1: search in this process)
     split_at: int | None = None  # branchings searched before splitting (None: by jobs)
     merge: bool = True  # merge pure branches and symbolic performs instead of splitting
-    # also merge branches whose sides assign variables (guarded values); off by
-    # default: on Table 1 it keeps the path counts and costs more solver time
-    merge_assignments: bool = False
+    # also merge branches whose sides assign variables (guarded values) or perform
+    # (the shorter side padded with empty timepoints, where that is exact), unless
+    # the plan decides on a written variable later (`seecer.symex.hot`)
+    merge_assignments: bool = True
+    merge_all: bool = False  # merge those branches even where the heuristic splits
     allow_failure: bool = False  # turn the built-in properties (BUILTINS) off
     # The order paths are explored in (`seecer.symex.strategy.parse_search`): dfs, bfs,
     # random[:SEED]; a split search (jobs > 1, a cluster) is depth-first only.

@@ -17,6 +17,7 @@ from seecer.dec.ir import format_value
 from seecer.errors import SeecerError
 from seecer.symex.decide import Brancher
 from seecer.symex.engine import NOT_HANDLED
+from seecer.symex.padding import PendingPerform
 from seecer.symex.path import OpenTimepoint, PathState, PathStop
 from seecer.symex.search import Infeasible, PathEnd
 from seecer.symex.values import (
@@ -36,6 +37,8 @@ from seecer.verify.checks import PropertyChecker
 from seecer.verify.plan_result import Unsupported
 from seecer.verify.store import SessionStore
 
+_EMPTY = "empty"  # the option of a merged branch's timepoint where nothing happens
+
 
 class PlanWorld:
     """The `SymWorld` of the symbolic interpreter for one verification run."""
@@ -48,6 +51,7 @@ class PlanWorld:
         checker: PropertyChecker,
         safety: list[Sentence],
         max_depth: int,
+        properties: list[Sentence] | None = None,
     ) -> None:
         self.dom = dom
         self.mapper = mapper
@@ -62,6 +66,8 @@ class PlanWorld:
         self._perform_checks: dict[tuple, bool] = {}
         self.path: PathState | None = None
         self.noted: list[str] = []  # assumptions a run rested on (taken by the verifier)
+        self._properties = safety if properties is None else properties
+        self._padding: list[str | None] = []  # why an empty timepoint may be seen (once)
 
     def start(self, path: PathState) -> None:
         self.path = path
@@ -116,19 +122,62 @@ class PlanWorld:
         path.merges.append(("perform", span, step, shown))
         return self._return_value(step)
 
+    def pads(self) -> bool:
+        """May a merged branch pad a side with empty timepoints? Only when neither
+        the environment nor the checked properties can see one (`dec.stutter`)."""
+        if not self._padding:
+            from seecer.dec.stutter import empty_timepoint_visible
+
+            self._padding.append(empty_timepoint_visible(self.dom, self._properties))
+        return self._padding[0] is None and not self.session.rebuild
+
+    def performed_value(self, step: int) -> Any:
+        return self._return_value(step)
+
+    def perform_steps(self, pendings: list[PendingPerform]) -> bool:
+        """The timepoints of a merged branch whose sides perform (`symex.padding`):
+        at each, an option's event happens exactly when its condition holds and
+        nothing happens where the side that runs has no action there. False (and
+        nothing done, so the branch splits) when padding is not exact here, a
+        timepoint is past --max-depth, or an option maps to no event."""
+        if not self.pads():
+            return False
+        mapped = []
+        for p in pendings:
+            if p.step >= self.max_depth:
+                return False
+            try:
+                events = [(self.mapper.event_for(plain, "perform"), c) for plain, c in p.options]
+            except SeecerError:
+                return False  # split: report the error only where it can happen
+            mapped.append((p, by_event(events)))
+        path = self._path()
+        for p, entries in mapped:
+            self._pend(p.step, entries, TRUE, p.span, p.empty)
+            shown = [(lisp_text(from_plain(plain)), c) for plain, c in p.options]
+            if p.empty is not FALSE:
+                shown.append(("(no action)", p.empty))
+            path.merges.append(("perform", p.span, p.step, shown))
+        return True
+
     def merged_branch(self, span: Any, when_true: Expr) -> None:
         """A branch merged into one value (for reports: which side a model takes)."""
         self._path().merges.append(
             ("branch", span, None, [("then", when_true), ("else", negation(when_true))])
         )
 
-    def _pend(self, step: int, entries: list[tuple], defined: Any, span) -> None:
-        """Add events to the timepoint being built (performs of one PAR share it)."""
+    def _pend(
+        self, step: int, entries: list[tuple], defined: Any, span, empty: Expr = FALSE
+    ) -> None:
+        """Add events to the timepoint being built (performs of one PAR share it);
+        `empty`: when none of them happens (a merged branch's padding)."""
         path = self._path()
         tp = path.open_timepoint
         if tp is not None and tp.step == step:
             tp.entries.extend(entries)
             tp.defined.append(defined)
+            if empty is not FALSE:
+                tp.empty.append(empty)
             path.action_spans.setdefault(step, []).append(span)
             return
         if tp is not None and step <= tp.step:
@@ -136,7 +185,9 @@ class PlanWorld:
         self.close_timepoint()
         if step >= self.max_depth:
             raise PathStop(PathEnd.CUT, (f"at depth {self.max_depth}", "--max-depth"))
-        path.open_timepoint = OpenTimepoint(step, list(entries), [defined])
+        path.open_timepoint = OpenTimepoint(
+            step, list(entries), [defined], [empty] if empty is not FALSE else []
+        )
         path.action_spans[step] = [span]
 
     def _return_value(self, step: int) -> Any:
@@ -176,11 +227,11 @@ class PlanWorld:
         path.open_timepoint = None
         step, entries = tp.step, tp.entries
         defined = [d for d in tp.defined if d is not TRUE]
+        empty = disj(tp.empty) if tp.empty else FALSE
         conditional = bool(defined) or any(c is not TRUE for _, c in entries)
+        may_be_empty = False
         if conditional:
-            entries = self._feasible_entries(step, by_event(entries))
-            if not entries:
-                raise Infeasible()  # no option of the perform has a model: not a path
+            entries, may_be_empty = self._feasible_entries(step, by_event(entries), empty)
         path.actions[step] = entries
         chosen = tuple(sorted(entries, key=lambda x: repr(x[0])))
         s = self.session
@@ -199,35 +250,51 @@ class PlanWorld:
             path.knowledge.learn(d)
         shown = ", ".join(sorted(format_value(e) for e, _ in chosen))
         which = "one of " if any(c is not TRUE for _, c in chosen) else ""
+        if empty is not FALSE:
+            shown = f"{shown} or none" if shown else "none"
         label = f"the plan's actions at timepoint {step}: {which}{shown} (and no other event)"
         key = ("time", step, chosen, tuple(defined))
         if not store.replay.op(key, apply, step + 1, label):
             path.safe_through = step + 1
             return  # checked when this prefix was first explored
-        if conditional and len(entries) > 1:
-            self._options_survive(step, entries)
+        if conditional and (len(entries) > 1 or may_be_empty):
+            self._options_survive(step, entries, empty if may_be_empty else FALSE)
         # No separate consistency call here: a violation found below is a model, and
         # a path that never meets a model again is checked at its end (or at its next
         # decision), so an inconsistent path is always reported, never counted as safe.
         self.checker.check(self.safety, "safety")
         path.safe_through = step + 1
 
-    def _feasible_entries(self, step: int, entries: list[tuple]) -> list[tuple]:
-        """The events of a symbolic perform whose condition has a model before it."""
-        index = list(range(len(entries)))
-        conds = {i: entries[i][1] for i in index}
-        feasible = self._brancher().feasible_options(f"perform at {step}", index, conds)
-        return [entries[i] for i in feasible]
+    def _feasible_entries(
+        self, step: int, entries: list[tuple], empty: Expr
+    ) -> tuple[list[tuple], bool]:
+        """The events of a symbolic perform whose condition has a model before it,
+        and whether the timepoint may be empty there (a merged branch's padding)."""
+        conds: dict[Any, Expr] = {i: entries[i][1] for i in range(len(entries))}
+        if empty is not FALSE:
+            conds[_EMPTY] = empty
+        feasible = self._brancher().feasible_options(f"perform at {step}", list(conds), conds)
+        if not feasible:
+            raise Infeasible()  # no option of the perform has a model: not a path
+        return [entries[i] for i in feasible if i is not _EMPTY], _EMPTY in feasible
 
-    def _options_survive(self, step: int, entries: list[tuple]) -> None:
+    def _options_survive(self, step: int, entries: list[tuple], empty: Expr = FALSE) -> None:
         """Every option of a symbolic perform still has a model once its event
-        happened (at most one solver call per option)."""
-        built = {i: self.store.build(c) for i, (_, c) in enumerate(entries)}
+        happened (at most one solver call per option). An empty timepoint of a
+        merged branch must keep its models too: padding was checked exact for this
+        environment (`dec.stutter`), and if it lost them anyway the path stops as
+        Unknown rather than drop those models."""
+        built: dict[Any, Any] = {i: self.store.build(c) for i, (_, c) in enumerate(entries)}
+        if empty is not FALSE:
+            built[_EMPTY] = self.store.build(empty)
         survivors = self.store.with_models_built(built, list(built))
-        lost = [i for i in built if i not in survivors]
+        lost = [i for i in built if i not in survivors and i is not _EMPTY]
         if lost:
             self._path().actions[step] = [(entries[lost[0]][0], TRUE)]
             self.store.inconsistent(step, built[lost[0]])
+        if _EMPTY in built and _EMPTY not in survivors:
+            why = f"the empty timepoint {step} of a merged branch has no model (padding not exact)"
+            raise PathStop(PathEnd.CUT, (why, "--no-merge"))
 
     # ------------------------------------------------------------ functions, externals
 
