@@ -1,13 +1,16 @@
 """The paper's Table 1 beside seecer's: the six supermarket plans, verified.
 
     python benchmarks/table1.py [--json] [--only NAME]... [--sweep] [--timeout S] [--jobs N]
+    python benchmarks/table1.py --sweep-only [--max-objects N] [--json] [--timeout S]
     python benchmarks/table1.py --against REV [--repeat K] [--only NAME]...
 
 For each plan: lines of the plan, verdict, paths, total time, time grounding /
 encoding, solver time, and the paper's figures (DEC-SEECER, 2022) next to them
-with the speed-up. `--sweep` adds the scaling sweep: Shopping Demo with 2..6
-objects and Shelf Filling with 3..5 (examples/supermarket/scaling/). `--jobs N`
-searches each plan with N worker processes (`seecer verify --jobs`).
+with the speed-up. `--sweep` adds the scaling sweep: Shopping Demo with 2..10
+objects and Shelf Filling with 3..6 (examples/supermarket/scaling/, written by
+its make.py); `--sweep-only` runs just the sweep, `--max-objects N` leaves out
+its instances with more than N objects. `--jobs N` searches each plan with N
+worker processes (`seecer verify --jobs`).
 `--against REV` measures this tree and git revision REV (e.g. `HEAD~1`, checked
 out in a temporary worktree) side by side in one run: each plan in a fresh
 process per tree, the trees alternating, K times each; the best time of each
@@ -77,6 +80,17 @@ ROWS = [
         3326,
     ),
 ]
+
+
+# The scaling sweep (examples/supermarket/scaling/make.py writes these): plan,
+# scenario, number of objects.
+SWEEP = [(f"shopping_demo_{n}.lisp", f"shopping_{n}.e", n) for n in range(2, 11)]
+SWEEP += [(f"shelf_filling_{n}.lisp", f"shelf_filling_{n}.e", n) for n in range(3, 7)]
+
+
+def sweep_cases(max_objects: int | None) -> list[tuple[str, str, int]]:
+    """The sweep's instances, without those of more than `max_objects` objects."""
+    return [c for c in SWEEP if max_objects is None or c[2] <= max_objects]
 
 
 def lines_of(path: Path) -> int:
@@ -196,6 +210,16 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--only", action="append", default=[], help="substring of a plan file")
     ap.add_argument("--sweep", action="store_true", help="also the scaling sweep")
+    ap.add_argument(
+        "--sweep-only", action="store_true", help="only the scaling sweep, not the six plans"
+    )
+    ap.add_argument(
+        "--max-objects",
+        type=int,
+        default=None,
+        metavar="N",
+        help="leave out sweep instances with more than N objects",
+    )
     ap.add_argument("--timeout", type=float, default=None, help="seconds per plan")
     ap.add_argument("--jobs", type=int, default=1, help="worker processes per plan")
     ap.add_argument("--against", metavar="REV", help="measure beside git revision REV")
@@ -205,7 +229,7 @@ def main(argv: list[str] | None = None) -> int:
         return compare(args.against, max(1, args.repeat), args.only, args.timeout)
     binding = SUPER / "binding.toml"
     results = []
-    for row in ROWS:
+    for row in [] if args.sweep_only else ROWS:
         if args.only and not any(o in row.file for o in args.only):
             continue
         r = verify(SUPER / row.file, SUPER / row.env, binding, args.timeout, args.jobs)
@@ -233,11 +257,9 @@ def main(argv: list[str] | None = None) -> int:
         if not args.json:
             print(f"done: {row.plan}: {r['verdict']} in {r['time_s']} s", file=sys.stderr)
     sweep = []
-    if args.sweep:
+    if args.sweep or args.sweep_only:
         scaling = SUPER / "scaling"
-        cases = [(f"shopping_demo_{n}.lisp", f"shopping_{n}.e", n) for n in range(2, 7)]
-        cases += [(f"shelf_filling_{n}.lisp", f"shelf_filling_{n}.e", n) for n in range(3, 6)]
-        for plan, env, n in cases:
+        for plan, env, n in sweep_cases(args.max_objects):
             r = verify(
                 scaling / plan, scaling / env, scaling / "binding.toml", args.timeout, args.jobs
             )
@@ -255,7 +277,8 @@ def main(argv: list[str] | None = None) -> int:
         print(json.dumps(results + [dict(r, sweep=True) for r in sweep], indent=2))
         return 0
     print(f"machine: {machine()}; --jobs {args.jobs}")
-    print("Table 1: seecer beside DEC-SEECER (2022); paper times from the paper's machine\n")
+    if not args.sweep_only:
+        print("Table 1: seecer beside DEC-SEECER (2022); paper times from the paper's machine\n")
     headers = [
         "plan",
         "LOC",

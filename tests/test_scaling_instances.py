@@ -10,6 +10,7 @@ deadlock state its header names ends with objects out of their rows.
 from __future__ import annotations
 
 import importlib.util
+import json
 import shutil
 import subprocess
 import sys
@@ -83,6 +84,33 @@ def test_the_sweep_is_every_instance_and_nothing_else() -> None:
     assert names == expected | {"binding.toml"}
     on_disk = {p.name for p in SCALING.iterdir() if p.suffix in (".lisp", ".e")}
     assert on_disk == expected
+
+
+# ---------------------------------------------------------------- benchmarks/table1.py --sweep
+
+
+def test_table1_sweeps_every_instance() -> None:
+    from benchmarks.table1 import SWEEP, sweep_cases
+
+    assert SWEEP == SHOPPING + FILLING
+    assert [c[0] for c in sweep_cases(3)] == [
+        "shopping_demo_2.lisp",
+        "shopping_demo_3.lisp",
+        "shelf_filling_3.lisp",
+    ]
+    assert sweep_cases(None) == SWEEP and sweep_cases(1) == []
+
+
+def test_table1_sweep_only_with_max_objects_runs_just_the_small_instance() -> None:
+    script = MAKE.parents[3] / "benchmarks" / "table1.py"
+    cmd = [sys.executable, str(script), "--sweep-only", "--max-objects", "2", "--json"]
+    out = subprocess.run(cmd, capture_output=True, text=True, timeout=300, check=True)
+    rows = json.loads(out.stdout)
+    assert [(r["plan"], r["objects"], r["verdict"], r["sweep"]) for r in rows] == [
+        ("shopping_demo_2.lisp", 2, "safe", True)
+    ]
+    keys = {"plan", "objects", "jobs", "verdict", "paths", "time_s", "solver_calls", "merges"}
+    assert set(rows[0]) == keys | {"sweep"}
 
 
 # ---------------------------------------------------------------- every instance reads
