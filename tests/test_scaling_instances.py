@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import importlib.util
 import json
+import re
 import shutil
 import subprocess
 import sys
@@ -166,11 +167,11 @@ def test_shopping_demo_places_article_k_on_table_section_k(plan: str, env: str, 
 
 # ---------------------------------------------------------------- Shelf Filling, 6 objects
 
-# The header of shelf_filling_6.lisp: the 5-object deadlock, Juice already in its row.
+# The header of shelf_filling_6.lisp: the 5-object deadlock, Denkmit and Juice in their row.
 DEADLOCK_6 = {
     "Dove": "MiddleLeft",
     "Heitmann": "TableD",
-    "Denkmit": "TableC",
+    "Denkmit": "BottomFarRight",
     "Milk": "MiddleFarLeft",
     "Cereal": "TopFarLeft",
     "Juice": "BottomRight",
@@ -193,16 +194,17 @@ def test_shelf_filling_6_deadlocks_from_the_header_state(tmp_path: Path) -> None
     header = (SCALING / "shelf_filling_6.lisp").read_text().split("(in-package")[0]
     flat = " ".join(header.replace(";;;", " ").split())
     assert "Expected: UNSAFE (AllInAssignedRow)" in flat
-    assert "Dove MiddleLeft, Heitmann TableD, Denkmit TableC, Milk (Top) MiddleFarLeft" in flat
-    assert "Cereal (Middle) TopFarLeft, Juice BottomRight" in flat
+    for obj, place in DEADLOCK_6.items():  # "Dove MiddleLeft", "Milk (Top) MiddleFarLeft"
+        assert re.search(rf"\b{obj} (\(\w+\) )?{place}\b", flat), (obj, place)
     program = load_plan(str(SCALING / "shelf_filling_6.lisp"))
     s0 = pinned_initial_state(env, DEADLOCK_6)
     run = _run_from(program, env, s0, BINDING, FILLING_PROPS, tmp_path)
     assert run.verdict is Verdict.UNSAFE
     assert run.failing == ["AllInAssignedRow"]  # no error, no collision: only the goal
     detect = ["Going(DetectionPose)", *(f"Detecting({o})" for o in DEADLOCK_6)]
-    # Dove, Heitmann and Denkmit move into their rows (Juice is in its row already);
-    # then Milk and Cereal wait for each other until *max-rounds* runs out
+    # Dove and Heitmann move into their rows (Denkmit and Juice are in theirs), onto the
+    # sections Cereal and Milk would need; then those two wait for each other until
+    # *max-rounds* runs out
     assert run.actions == [
         *detect,
         *("Going(GraspPoseCentral)", "MovingTorso(Medium)", "PickingUp(Left, Dove)"),
@@ -210,7 +212,5 @@ def test_shelf_filling_6_deadlocks_from_the_header_state(tmp_path: Path) -> None
         *("Going(TablePose)", "MovingTorso(Low)", "PickingUp(Left, Heitmann)"),
         *("Going(GraspPoseCentral)", "MovingTorso(Medium)"),
         "Placing(Left, Heitmann, MiddleLeft)",
-        *("Going(TablePose)", "MovingTorso(Low)", "PickingUp(Left, Denkmit)"),
-        *("Going(GraspPoseLeft)", "MovingTorso(Low)", "Placing(Left, Denkmit, BottomFarLeft)"),
     ]
     assert not any("Milk" in a or "Cereal" in a for a in run.actions[len(detect) :])

@@ -14,11 +14,12 @@
 ;;;   seecer verify shelf_filling_6.lisp --env shelf_filling_6.e --binding binding.toml \
 ;;;     --only NoError --only IntendedEffects --only NoCollision --only AllInAssignedRow
 ;;; Entry: MAIN, no arguments.  Expected: UNSAFE (AllInAssignedRow): the deadlock
-;;; of 5 objects, with Juice (Bottom) already in its row: Dove MiddleLeft, Heitmann
-;;; TableD, Denkmit TableC, Milk (Top) MiddleFarLeft, Cereal (Middle) TopFarLeft, Juice
-;;; BottomRight.  Milk waits for the top row's left half (Dove, Cereal) and Cereal for
-;;; the middle row's (Heitmann, Milk), whatever *max-rounds*.  Checked concretely from
-;;; that state (tests/test_scaling_instances.py): Milk and Cereal end out of their rows.
+;;; of 5 objects, with Denkmit and Juice (Bottom) in their row: Dove MiddleLeft,
+;;; Heitmann TableD, Denkmit BottomFarRight, Milk (Top) MiddleFarLeft, Cereal (Middle)
+;;; TopFarLeft, Juice BottomRight.  Dove goes to TopLeft, Heitmann to MiddleLeft; then
+;;; Milk waits for the top row's left half (Dove, Cereal) and Cereal for the middle
+;;; row's (Heitmann, Milk), whatever *max-rounds*.  Checked concretely from that state
+;;; (tests/test_scaling_instances.py): Milk and Cereal end out of their rows.
 
 (in-package :shelf-filling)
 
