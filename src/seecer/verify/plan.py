@@ -27,13 +27,13 @@ from typing import Any
 from seecer.cpl.errors import CplError, StepLimit
 from seecer.cpl.expand import expand_program
 from seecer.cpl.reader import read_text
+from seecer.cpl.values import lisp_text
 from seecer.dec.domain import Domain
 from seecer.dec.session import Session
 from seecer.errors import SeecerError
 from seecer.source import read_source
 from seecer.stopping import Budget, Interrupted
 from seecer.symex.decide import Brancher
-from seecer.symex.engine import SymbolicInterpreter
 from seecer.symex.externals import ExternalCut
 from seecer.symex.path import PathState, PathStop
 from seecer.symex.search import (
@@ -67,7 +67,7 @@ from seecer.verify.plan_result import (
     PlanResult,
     Unsupported,
 )
-from seecer.verify.plan_setup import check_entry, entry_inputs, selected_properties
+from seecer.verify.plan_setup import check_entry, entry_inputs, interpreter, selected_properties
 from seecer.verify.store import SessionStore
 from seecer.verify.world import PlanWorld
 
@@ -126,7 +126,7 @@ class PlanVerifier:
             options.max_depth,
             self.properties,
         )
-        self.brancher = Brancher(self.store, self.world.close_timepoint, _show_plan_value)
+        self.brancher = Brancher(self.store, self.world.close_timepoint, lisp_text)
         self.world.brancher = self.brancher
         self._native_cache: dict = {}
         self.reasons: list[str] = []
@@ -313,14 +313,9 @@ class PlanVerifier:
     def run_path(self, decider: Decider) -> tuple[PathEnd, Any]:
         """Run the plan once along the path `decider` replays, then beyond it."""
         self._start_path(decider)
-        interp = SymbolicInterpreter(
-            self.program, self.world, self.brancher, self.options.max_steps, self._native_cache
+        interp = interpreter(
+            self.program, self.world, self.brancher, self.options, self._native_cache
         )
-        interp.merge_branches = self.options.merge
-        interp.merge_assignments = self.options.merge and self.options.merge_assignments
-        # --all reports a counterexample per path: a merged path would stop at its first
-        interp.merge_performs = interp.merge_assignments and not self.options.all and self.world.pads()
-        interp.merge_heuristic = not self.options.merge_all
         interp.poll = self.budget.check
         try:
             try:
@@ -383,12 +378,6 @@ class PlanVerifier:
             notes(exploration, self.builtins),
             searched_all,
         )
-
-
-def _show_plan_value(v: Any) -> str:
-    from seecer.cpl.values import lisp_text
-
-    return lisp_text(v)
 
 
 def load_plan(path: str):

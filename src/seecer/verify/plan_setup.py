@@ -5,13 +5,16 @@ from __future__ import annotations
 
 from typing import Any
 
+from seecer.cpl import core as c
 from seecer.dec.domain import Domain, Sentence
 from seecer.errors import SeecerError
 from seecer.symex.decide import Brancher
+from seecer.symex.engine import SymbolicInterpreter
 from seecer.symex.values import TRUE, SymChoice
 from seecer.verify.binding import Mapper, camel
 from seecer.verify.plan_result import BUILTINS, PlanOptions
 from seecer.verify.properties import select_properties
+from seecer.verify.world import PlanWorld
 
 
 def selected_properties(dom: Domain, options: PlanOptions) -> tuple[list[Sentence], list[str]]:
@@ -79,3 +82,18 @@ def _input_value(name: str, spec: str, mapper: Mapper) -> Any:
     if const not in dom.constants:
         raise SeecerError(f"--input {name.lower()}={spec}: neither a sort nor a constant")
     return mapper.to_plan(const)
+
+
+def interpreter(
+    program: c.Program, world: PlanWorld, brancher: Brancher, options: PlanOptions, cache: dict
+) -> SymbolicInterpreter:
+    """The symbolic interpreter of one run, with the merges the options allow.
+    Branches that perform are merged only where padding is exact (`world.pads`),
+    and not with --all: it reports a counterexample per path, and a merged path
+    stops at its first."""
+    interp = SymbolicInterpreter(program, world, brancher, options.max_steps, cache)
+    interp.merge_branches = options.merge
+    interp.merge_assignments = options.merge and options.merge_assignments
+    interp.merge_performs = interp.merge_assignments and not options.all and world.pads()
+    interp.merge_heuristic = not options.merge_all
+    return interp
