@@ -69,7 +69,9 @@ def test_sequence_on_a_loaded_domain_and_bad_tuples() -> None:
 
 
 def test_verify_plan_reports() -> None:
-    r = seecer.verify_plan(VAC / "vacuum_mutant_no_second_clean.lisp", VAC / "vacuum_plan.e")
+    r = seecer.verify_plan(
+        VAC / "vacuum_mutant_no_second_clean.lisp", VAC / "vacuum_plan.e", merge_assignments=False
+    )
     assert r.verdict is Verdict.UNSAFE and r.exit_code == 1
     assert r.failing == ["AllClean"]
     assert r.counterexamples[0].actions[4] == ["Detect()"]
@@ -81,11 +83,17 @@ def test_verify_plan_reports() -> None:
     assert r.to_sarif()["runs"][0]["results"][0]["ruleId"] == "AllClean"
     assert str(r) == "Unsafe: a property can fail: AllClean"
     safe = seecer.verify_plan(VAC / "vacuum.lisp", VAC / "vacuum_plan.e", only=["AllClean"])
-    assert safe.verdict is Verdict.SAFE and safe.paths == 4 and safe.counterexamples == []
+    assert safe.verdict is Verdict.SAFE and safe.paths == 1 and safe.counterexamples == []
+    split = seecer.verify_plan(
+        VAC / "vacuum.lisp", VAC / "vacuum_plan.e", only=["AllClean"], merge_assignments=False
+    )
+    assert split.verdict is Verdict.SAFE and split.paths == 4
 
 
 def test_verify_plan_limits_give_unknown() -> None:
-    r = seecer.verify_plan(VAC / "vacuum.lisp", VAC / "vacuum_plan.e", max_paths=1)
+    r = seecer.verify_plan(
+        VAC / "vacuum.lisp", VAC / "vacuum_plan.e", max_paths=1, merge_assignments=False
+    )
     assert r.verdict is Verdict.UNKNOWN
     assert {p.status for p in r.properties} == {"unknown"}
 

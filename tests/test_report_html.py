@@ -67,7 +67,9 @@ def assert_self_contained(text: str) -> None:
 def test_verify_unsafe_report(tmp_path: Path, capsys) -> None:
     plan = VAC / "vacuum_mutant_no_second_clean.lisp"
     env = str(VAC / "vacuum_plan.e")
-    code, text = run_html(tmp_path, "verify", str(plan), "--env", env, "--first")
+    code, text = run_html(
+        tmp_path, "verify", str(plan), "--env", env, "--first", "--no-merge-assignments"
+    )
     assert code == 1
     assert "Unsafe: a property can fail: AllClean" in capsys.readouterr().out  # text kept
     assert_self_contained(text)
@@ -112,8 +114,13 @@ def test_verify_unsafe_report(tmp_path: Path, capsys) -> None:
 
 
 def test_verify_safe_report_has_the_path_tree(tmp_path: Path) -> None:
-    code, text = run_html(
-        tmp_path, "verify", str(VAC / "vacuum.lisp"), "--env", str(VAC / "vacuum_plan.e")
+    code, text = run_html(  # the paper's four paths: what performs is not merged
+        tmp_path,
+        "verify",
+        str(VAC / "vacuum.lisp"),
+        "--env",
+        str(VAC / "vacuum_plan.e"),
+        "--no-merge-assignments",
     )
     assert code == 0
     p = parse(text)

@@ -38,7 +38,9 @@ def test_schema_is_the_published_one() -> None:
 
 def test_verify_vacuum_mutant(capsys) -> None:
     plan = VAC / "vacuum_mutant_no_second_clean.lisp"
-    code, log = sarif(capsys, "verify", str(plan), "--env", str(VAC / "vacuum_plan.e"))
+    code, log = sarif(
+        capsys, "verify", str(plan), "--env", str(VAC / "vacuum_plan.e"), "--no-merge-assignments"
+    )
     assert code == 1
     run = log["runs"][0]
     assert [r["id"] for r in run["tool"]["driver"]["rules"]] == [
@@ -59,7 +61,9 @@ def test_verify_vacuum_mutant(capsys) -> None:
 
 def test_verify_supermarket_mutant_lands_on_the_perform(capsys) -> None:
     plan = SUPER / "shopping_demo_mod1.lisp"
-    code, log = sarif(capsys, "verify", str(plan), "--env", str(SUPER / "shopping.e"))
+    code, log = sarif(
+        capsys, "verify", str(plan), "--env", str(SUPER / "shopping.e"), "--no-merge-assignments"
+    )
     assert code == 1
     results = {r["ruleId"]: r for r in log["runs"][0]["results"]}
     # Every property that can fail (AllOnTable too: the search goes on past the

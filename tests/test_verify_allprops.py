@@ -7,7 +7,10 @@ fixes), Chill makes it cold, Sense reports the Button fluent and Probe the Knob.
 The expected statuses, counterexamples and path counts are worked out by hand
 from the world (see each plan), and the same answer is required of one process,
 of `--jobs 2`, with `--no-merge`, and of the split search (`split_at`) where a
-task checks a property the one-process search no longer checks there."""
+task checks a property the one-process search no longer checks there. The plans'
+branches perform in each side: merging those (the default) would make each plan
+one path, so these tests merge only values (`--no-merge-assignments`) and keep
+the paths they are about."""
 
 from __future__ import annotations
 
@@ -163,7 +166,8 @@ def files(tmp_path_factory) -> dict[str, Path]:
 
 
 def verify_json(capsys, files, plan: str, *flags: str) -> tuple[int, dict]:
-    code = main(["verify", str(files[plan]), "--env", str(files["world"]), "--json", *flags])
+    args = [str(files[plan]), "--env", str(files["world"]), "--json", *flags]
+    code = main(["verify", *args, "--no-merge-assignments"])
     return code, json.loads(capsys.readouterr().out)
 
 
@@ -201,7 +205,7 @@ def test_split_search_gives_the_same_answer(files, plan, split_at, merge) -> Non
     one-process search went on along that path."""
     if not can_fork():
         pytest.skip("no fork")
-    options = PlanOptions(jobs=2, split_at=split_at, merge=merge)
+    options = PlanOptions(jobs=2, split_at=split_at, merge=merge, merge_assignments=False)
     result = verify_plan(str(files[plan]), load_domain(str(files["world"])), None, options)
     paths, cxs, statuses = EXPECTED[plan]
     got = [
@@ -284,3 +288,16 @@ def test_text_report_shows_one_counterexample_per_failing_property(capsys, files
     assert "a property can fail: NeverHot, NeverWet" in out
     assert "counterexample 1:" in out and "counterexample 2:" in out
     assert "counterexample 3:" not in out
+
+
+@pytest.mark.parametrize("plan", sorted(EXPECTED))
+def test_merging_what_performs_keeps_every_status(capsys, files, plan) -> None:
+    """The default, which merges the plans' branches into fewer paths: the same
+    status of every property and the same failing properties."""
+    code = main(["verify", str(files[plan]), "--env", str(files["world"]), "--json"])
+    paths, cxs, statuses = summary(json.loads(capsys.readouterr().out))
+    want_paths, want_cxs, want_statuses = EXPECTED[plan]
+    assert code == (1 if want_cxs else 0)
+    assert statuses == want_statuses
+    assert paths <= want_paths
+    assert {p for c in cxs for p, _ in c[0]} == {p for c in want_cxs for p, _ in c[0]}

@@ -189,13 +189,21 @@ def test_merge_keeps_a_task_cut_by_a_limit_incomplete(cut: int) -> None:
 
 
 def test_jobs_with_a_task_at_the_path_limit_is_unknown() -> None:
-    """split_at=0: the whole tree (4 paths) is one task, which stops at --max-paths 2.
+    """split_at=0: the whole tree (4 paths, the vacuum plan's branches split, not
+    merged) is one task, which stops at --max-paths 2.
     The merged count is not above the limit, so only the task's own
     incompleteness can make the answer Unknown."""
     from test_verify import _run
 
-    one = _run(VAC / "vacuum.lisp", VAC / "vacuum_plan.e", max_paths=2)
-    two = _run(VAC / "vacuum.lisp", VAC / "vacuum_plan.e", max_paths=2, jobs=2, split_at=0)
+    one = _run(VAC / "vacuum.lisp", VAC / "vacuum_plan.e", max_paths=2, merge_assignments=False)
+    two = _run(
+        VAC / "vacuum.lisp",
+        VAC / "vacuum_plan.e",
+        max_paths=2,
+        jobs=2,
+        split_at=0,
+        merge_assignments=False,
+    )
     for result in (one, two):
         assert result.verdict is Verdict.UNKNOWN
         assert not result.exploration.complete
@@ -224,7 +232,14 @@ def test_jobs_with_a_timeout_far_off_is_complete() -> None:
     near, --jobs 2 gives the complete answer (Safe, all 4 paths)."""
     from test_verify import _run
 
-    result = _run(VAC / "vacuum.lisp", VAC / "vacuum_plan.e", jobs=2, split_at=0, timeout=3600)
+    result = _run(
+        VAC / "vacuum.lisp",
+        VAC / "vacuum_plan.e",
+        jobs=2,
+        split_at=0,
+        timeout=3600,
+        merge_assignments=False,
+    )
     assert (result.verdict, result.paths, result.exploration.complete) == (Verdict.SAFE, 4, True)
     assert result.reasons == []
 
