@@ -227,6 +227,18 @@ REFUSALS: dict[str, tuple[str, str, str, bool | str]] = {
         "names timepoint 0 in Happens",
         True,
     ),
+    "happens_fact_at_zero": (
+        EFF + "!Happens(A(),0).\n",
+        "9:2",
+        "names timepoint 0 in Happens",
+        True,
+    ),
+    "existential_time": (
+        EFF + "[time] Initiates(A(),G(),time).\n{time} HoldsAt(F(),time) & !HoldsAt(G(),time).\n",
+        "10:1",
+        "quantifies over time inside a formula",
+        "conservative: 'at some timepoint' reads the same with a repeated state",
+    ),
     "two_time_variables": (
         EFF + "[time1,time2] HoldsAt(F(),time1) & HoldsAt(F(),time2) -> time1=time2.\n",
         "9:1",
@@ -308,6 +320,14 @@ def test_refusal_is_needed(tmp_path: Path, name: str) -> None:
         assert found is not None, f"{name}: the oracle finds no difference"
     else:
         assert found is None, f"{name} was expected to be only conservative: {found}"
+
+
+def test_ec_causal_is_refused(tmp_path: Path) -> None:
+    """ECCausal's Started/Stopped are defined with Happens: not a function of the state."""
+    path = _write(tmp_path, "causal.e", "load foundations/ECCausal.e\n" + EFF)
+    reason = check(path)
+    assert reason is not None
+    assert "ECCausal.e:" in reason and "uses Started" in reason, reason
 
 
 # ---------------------------------------------------------------- 3. accepted theories

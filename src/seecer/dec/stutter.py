@@ -294,6 +294,8 @@ class _Checker:
         for g in ir.subformulas(f):
             where = _at(g.span, s.span)
             if isinstance(g, ir.FQuant) and any(self.is_time(srt) for _, srt in g.variables):
+                if v is None:
+                    raise Visible(f"{where}: {what} quantifies over time inside a formula")
                 raise Visible(f"{where}: {what} has two time variables")
             if isinstance(g, ir.FCmp):
                 if self._timed_term(g.left, v) or self._timed_term(g.right, v):
