@@ -376,8 +376,10 @@ def test_accepted_theory_is_invisible_to_the_oracle(tmp_path: Path, name: str) -
 
 
 # Snippets a generated theory picks from: effect axioms, preconditions, state
-# constraints, initial facts and properties; some are refused by the check.
-SNIPPETS = [
+# constraints, initial facts, definitions and properties. The first list is made
+# of shapes the check accepts; the second of shapes it refuses (most theories get
+# at most one of those, so that many are accepted).
+ACCEPTED_SNIPPETS = [
     "[time] Initiates(A(),F(),time).",
     "[time] Terminates(B(),F(),time).",
     "[time] HoldsAt(F(),time) -> Initiates(B(),G(),time).",
@@ -385,27 +387,38 @@ SNIPPETS = [
     "[time] Happens(B(),time) -> HoldsAt(F(),time).",
     "[time] Happens(A(),time) -> !HoldsAt(G(),time+1) | HoldsAt(F(),time).",
     "[time] HoldsAt(G(),time) -> HoldsAt(F(),time).",
-    "[time] HoldsAt(F(),time) -> HoldsAt(G(),time+1).",
-    "[time] HoldsAt(G(),time) -> Happens(A(),time).",
-    "[time] Happens(A(),time) -> Happens(B(),time+1).",
     "!HoldsAt(F(),0).",
     "HoldsAt(G(),0) | HoldsAt(F(),0).",
     "mutex A, B",
     "safety NoG: [time] !HoldsAt(G(),time).",
-    "safety FG: [time] HoldsAt(F(),time) -> !HoldsAt(G(),time+1).",
     "safety AB: [time] Happens(A(),time) -> HoldsAt(G(),time).",
     "goal Done: HoldsAt(F(),End) & !HoldsAt(G(),End).",
+    "predicate P(time)\n[time] P(time) <-> HoldsAt(F(),time) & !HoldsAt(G(),time).",
+    "predicate Q()\n[time] HoldsAt(G(),time) -> Q().",
+    "[time] HoldsAt(F(),time) -> HoldsAt(F(),time+1).",
+    "[time] Happens(A(),time) -> !Happens(B(),time).",
+    "safety NoP: [time] Happens(A(),time) -> !HoldsAt(F(),time+1).",
+]
+REFUSED_SNIPPETS = [
+    "[time] HoldsAt(F(),time) -> HoldsAt(G(),time+1).",
+    "[time] HoldsAt(G(),time) -> Happens(A(),time).",
+    "[time] Happens(A(),time) -> Happens(B(),time+1).",
+    "safety FG: [time] HoldsAt(F(),time) -> !HoldsAt(G(),time+1).",
     "safety AtOne: HoldsAt(F(),1).",
+    "predicate P(time)\nsafety NoP1: [time] Happens(A(),time) -> !P(time+1).",
+    "[time] HoldsAt(F(),time) & (Happens(B(),time) -> HoldsAt(G(),time+1)).",
 ]
 
 
 def _generated(seed: int) -> str:
     rng = random.Random(seed)
-    picked = rng.sample(SNIPPETS, rng.randint(2, 5))
+    picked = rng.sample(ACCEPTED_SNIPPETS, rng.randint(2, 5))
+    if rng.random() < 0.4:
+        picked.insert(rng.randrange(len(picked) + 1), rng.choice(REFUSED_SNIPPETS))
     return "\n".join(picked) + "\n"
 
 
-SEEDS = range(60)
+SEEDS = range(80)
 
 
 def test_generated_family_is_mixed(tmp_path: Path) -> None:
@@ -413,7 +426,7 @@ def test_generated_family_is_mixed(tmp_path: Path) -> None:
     accepted = sum(
         check(_write(tmp_path, f"gen{seed}.e", _generated(seed))) is None for seed in SEEDS
     )
-    assert accepted == 18
+    assert accepted == 44
 
 
 @pytest.mark.parametrize("seed", SEEDS)
