@@ -239,6 +239,13 @@ REFUSALS: dict[str, tuple[str, str, str, bool | str]] = {
         "quantifies over time inside a formula",
         "conservative: 'at some timepoint' reads the same with a repeated state",
     ),
+    "effect_shaped_property": (
+        "[time] Happens(B(),time) -> Initiates(A(),G(),time).\n[time] Initiates(B(),F(),time).\n"
+        "safety Would: [time] !HoldsAt(F(),time) -> Initiates(A(),G(),time).\n",
+        "9:1",
+        "safety Would: Initiates in a conclusion",
+        True,
+    ),
     "two_time_variables": (
         EFF + "[time1,time2] HoldsAt(F(),time1) & HoldsAt(F(),time2) -> time1=time2.\n",
         "9:1",

@@ -238,7 +238,8 @@ class _Checker:
         """Raise Visible when the sentence may see an empty timepoint."""
         if _foundation(s, "ECTraj.e") and not self.trajectories:
             return  # no Trajectory is ever true: these axioms are vacuous
-        heads = _effect_heads(s.formula)
+        # Only an axiom is an effect axiom; a property is read as a formula.
+        heads = _effect_heads(s.formula) if s.kind == "axiom" else []
         if heads:
             self._effect_axiom(s, heads)
             return
@@ -353,10 +354,13 @@ class _Checker:
                     f"{s.span}: {what} constrains the state in a sentence that also "
                     "mentions time+1 or Happens (its instance at the horizon is dropped)"
                 )
-            if any(pol and self._has_event(g, v) for g, pol in sensitive):
+            events = [self._event(g) for g, pol in sensitive if pol and self._event(g)]
+            if events:
                 if what.startswith("xor "):
                     raise Visible(f"{s.span}: {what}: some event must happen at every timepoint")
-                raise Visible(f"{s.span}: {what}: Happens in a conclusion (a trigger axiom)")
+                if events[0] == "Happens":
+                    raise Visible(f"{s.span}: {what}: Happens in a conclusion (a trigger axiom)")
+                raise Visible(f"{s.span}: {what}: {events[0]} in a conclusion")
             raise Visible(
                 f"{s.span}: {what} relates time and time+1 without an event in its condition"
             )
@@ -372,8 +376,12 @@ class _Checker:
                         return True
         return False
 
-    def _has_event(self, f: ir.Formula, v: str) -> bool:
-        return any(isinstance(g, ir.FAtom) and g.pred in EVENT for g in ir.subformulas(f))
+    def _event(self, f: ir.Formula) -> str | None:
+        """The first event predicate f mentions, if any."""
+        for g in ir.subformulas(f):
+            if isinstance(g, ir.FAtom) and g.pred in EVENT:
+                return g.pred
+        return None
 
 
 def _show_time(t: ir.Term) -> str:
