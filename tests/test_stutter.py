@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import itertools
 import random
+import time
 from pathlib import Path
 
 import pytest
@@ -135,6 +136,19 @@ def test_supermarket_is_invisible(scenario: str, names: list[str]) -> None:
     assert [p.name for p in props] == names
     assert empty_timepoint_visible(dom, props) is None
     assert empty_timepoint_visible(dom, dom.properties) is None
+
+
+def test_fast_and_pure() -> None:
+    """Called once per verification run: milliseconds, and the domain is left as it was."""
+    dom = load_domain(str(SUPERMARKET / "shelf_filling.e"))
+    before = (list(dom.sentences), list(dom.properties), list(dom.completions))
+    best = float("inf")
+    for _ in range(3):
+        start = time.perf_counter()
+        assert empty_timepoint_visible(dom, dom.properties) is None
+        best = min(best, time.perf_counter() - start)
+    assert best < 0.1
+    assert (list(dom.sentences), list(dom.properties), list(dom.completions)) == before
 
 
 def _all_e_files() -> list[Path]:
