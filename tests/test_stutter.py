@@ -64,8 +64,12 @@ def _narrative_domain(theory: Path, events: list[str | None], horizon: int) -> D
     return dom
 
 
-def _signatures(dom: Domain) -> set[tuple]:
-    """Per model: the state at each timepoint and the untimed atoms (properties too)."""
+Partial = tuple[tuple[dict, ...], dict]
+
+
+def _models(dom: Domain) -> list[Partial]:
+    """Per model: the atoms it shows at each timepoint (HoldsAt and time-indexed
+    predicates, keyed without the time) and its untimed atoms (the properties' too)."""
     result = run(dom, 0, explain=False)
     assert result.exhausted
     tmin, tmax = dom.time_range()
@@ -75,20 +79,43 @@ def _signatures(dom: Domain) -> set[tuple]:
             pos = [i for i, s in enumerate(sym.arg_sorts) if s == "time"]
             if len(pos) == 1:
                 timed[name] = pos[0]
-    out = set()
+    out: list[Partial] = []
     for m in result.models:
-        states: list[set] = [set() for _ in range(tmin, tmax + 1)]
-        untimed = set()
+        states: list[dict] = [{} for _ in range(tmin, tmax + 1)]
+        untimed: dict = {}
         for (pred, args), value in m.values.items():
-            if not value or pred in ("Happens", "ReleasedAt"):
+            if pred in ("Happens", "ReleasedAt"):
                 continue
             if pred in timed:
-                t = args[timed[pred]]
-                rest = args[: timed[pred]] + args[timed[pred] + 1 :]
-                states[t - tmin].add((pred, rest))
+                i = timed[pred]
+                if tmin <= args[i] <= tmax:  # completion also fixes atoms past the horizon
+                    states[args[i] - tmin][(pred, args[:i] + args[i + 1 :])] = value
             else:
-                untimed.add((pred, args))
-        out.add((tuple(frozenset(s) for s in states), frozenset(untimed)))
+                untimed[(pred, args)] = value
+        out.append((tuple(states), untimed))
+    return out
+
+
+def _complete(models: list[Partial], state_keys: set, untimed_keys: set) -> set[tuple]:
+    """The full assignments the models stand for: an atom a model does not show is in
+    no clause (the one-shot encoding leaves it out), so it is free."""
+    out = set()
+    for states, untimed in models:
+        free = [
+            (t, k) for t, st in enumerate(states) for k in sorted(state_keys - st.keys(), key=repr)
+        ]
+        free += [(None, k) for k in sorted(untimed_keys - untimed.keys(), key=repr)]
+        for values in itertools.product((False, True), repeat=len(free)):
+            full = [dict(st) for st in states]
+            rest = dict(untimed)
+            for (t, key), value in zip(free, values, strict=True):
+                (rest if t is None else full[t])[key] = value
+            out.add(
+                (
+                    tuple(frozenset(k for k, v in st.items() if v) for st in full),
+                    frozenset(k for k, v in rest.items() if v),
+                )
+            )
     return out
 
 
@@ -98,10 +125,15 @@ def oracle_difference(theory: Path) -> str | None:
         for events in itertools.product(EVENTS, repeat=n):
             seq = list(events)
             horizon = n
-            base = _signatures(_narrative_domain(theory, seq, horizon))
+            base_models = _models(_narrative_domain(theory, seq, horizon))
             for k in range(horizon + 1):
                 padded_events = seq[:k] + [None] + seq[k:]
-                padded = _signatures(_narrative_domain(theory, padded_events, horizon + 1))
+                padded_models = _models(_narrative_domain(theory, padded_events, horizon + 1))
+                both = base_models + padded_models
+                state_keys = {key for states, _ in both for st in states for key in st}
+                untimed_keys = {key for _, untimed in both for key in untimed}
+                base = _complete(base_models, state_keys, untimed_keys)
+                padded = _complete(padded_models, state_keys, untimed_keys)
                 unpadded = set()
                 for states, untimed in padded:
                     if states[k + 1] != states[k]:
