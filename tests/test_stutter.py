@@ -488,3 +488,83 @@ def test_generated_theories_agree_with_the_oracle(tmp_path: Path, seed: int) -> 
     path = _write(tmp_path, f"gen{seed}.e", _generated(seed))
     if check(path) is None:
         assert oracle_difference(path) is None, path.read_text()
+
+
+# Random formulas over the atoms a small theory can use, as effect conditions,
+# constraints, a definition and properties: a wider family for the oracle.
+RANDOM_ATOMS = [
+    "P(time)",
+    "P(time+1)",
+    "Q()",
+    "({event} Happens(event,time))",
+    "HoldsAt(F(),End)",
+    "HoldsAt(F(),time)",
+    "HoldsAt(G(),time)",
+    "HoldsAt(F(),time+1)",
+    "HoldsAt(G(),time+1)",
+    "Happens(A(),time)",
+    "Happens(B(),time)",
+    "HoldsAt(F(),0)",
+    "HoldsAt(G(),0)",
+]
+RANDOM_HEADS = [
+    "Initiates(A(),F(),time)",
+    "Terminates(A(),F(),time)",
+    "Initiates(B(),G(),time)",
+    "Terminates(B(),G(),time)",
+    "Initiates(A(),G(),time)",
+    "Terminates(B(),F(),time)",
+]
+
+
+def _random_formula(rng: random.Random, depth: int) -> str:
+    if depth == 0 or rng.random() < 0.3:
+        return ("!" if rng.random() < 0.4 else "") + rng.choice(RANDOM_ATOMS)
+    op = rng.choice(["&", "|", "->", "<->"])
+    return f"({_random_formula(rng, depth - 1)} {op} {_random_formula(rng, depth - 1)})"
+
+
+def _random_theory(seed: int) -> str:
+    rng = random.Random(seed)
+    no_end = {"HoldsAt(F(),End)": "HoldsAt(F(),0)"}
+
+    def formula(depth: int, swap: dict[str, str]) -> str:
+        text = _random_formula(rng, depth)
+        for old, new in swap.items():
+            text = text.replace(old, new)
+        return text
+
+    lines = ["predicate P(time)", "predicate Q()"]
+    for _ in range(rng.randint(1, 3)):
+        lines.append(f"[time] {formula(1, no_end)} -> {rng.choice(RANDOM_HEADS)}.")
+    if rng.random() < 0.6:
+        local = {"P(time+1)": "HoldsAt(G(),time)", "P(time)": "HoldsAt(F(),time)", **no_end}
+        lines.append(f"[time] P(time) <-> {formula(1, local)}.")
+    if rng.random() < 0.3:
+        lines.append("mutex A, B")
+    for _ in range(rng.randint(0, 2)):
+        lines.append(f"[time] {formula(2, no_end)}.")
+    for i in range(rng.randint(0, 2)):
+        if rng.random() < 0.3:
+            lines.append(f"goal S{i}: [time] {formula(2, {})}.")
+        else:
+            lines.append(f"safety S{i}: [time] {formula(2, no_end)}.")
+    return "\n".join(lines) + "\n"
+
+
+RANDOM_SEEDS = range(400)
+ACCEPTED_RANDOM = 48
+
+
+def test_random_family_is_mixed(tmp_path: Path) -> None:
+    accepted = sum(
+        check(_write(tmp_path, f"r{seed}.e", _random_theory(seed))) is None for seed in RANDOM_SEEDS
+    )
+    assert accepted == ACCEPTED_RANDOM
+
+
+@pytest.mark.parametrize("seed", RANDOM_SEEDS)
+def test_random_theories_agree_with_the_oracle(tmp_path: Path, seed: int) -> None:
+    path = _write(tmp_path, f"r{seed}.e", _random_theory(seed))
+    if check(path) is None:
+        assert oracle_difference(path) is None, path.read_text()
