@@ -120,9 +120,10 @@ def _complete(models: list[Partial], state_keys: set, untimed_keys: set) -> set[
 
 
 def oracle_difference(theory: Path) -> str | None:
-    """The first narrative and pad position where padding changes the models, or None."""
+    """The first narrative (None: an empty timepoint, as left by an earlier pad) and pad
+    position where padding changes the models, or None."""
     for n in range(MAX_ACTIONS + 1):
-        for events in itertools.product(EVENTS, repeat=n):
+        for events in itertools.product((*EVENTS, None), repeat=n):
             seq = list(events)
             horizon = n
             base_models = _models(_narrative_domain(theory, seq, horizon))
