@@ -114,7 +114,9 @@ def _verifier(plan: Path, env: Path, **opts):
 
     binding = env.parent / "binding.toml"
     bpath = str(binding) if binding.exists() else None
-    options = PlanOptions(**opts)
+    # These tests are about distributing a search tree: the plans' branches that
+    # perform stay split (merged, the vacuum plan and the Shopping Demo are one path).
+    options = PlanOptions(**{"merge_assignments": False, **opts})
     dom = load_domain(str(env))
     verifier = PlanVerifier(
         load_plan(str(plan)), dom, Binding.load(bpath), options, domain_path=str(env)
@@ -374,6 +376,7 @@ def _free_port() -> int:
 def test_cli_on_a_running_scheduler(client, capsys, first: list[str]) -> None:
     """The default search (two counterexamples here) and --first, as sequentially."""
     args = [str(VAC / "vacuum_mutant_inverted.lisp"), "--env", str(VAC / "vacuum_plan.e")]
+    args.append("--no-merge-assignments")  # a tree of 4 paths, not one merged path
     assert main(["verify", *args, "--json", *first]) == 1
     sequential = json.loads(capsys.readouterr().out)
     address = client.scheduler.address
@@ -392,6 +395,7 @@ def test_cli_on_a_running_scheduler(client, capsys, first: list[str]) -> None:
 
 def test_cli_on_a_local_cluster(capsys) -> None:
     args = [str(VAC / "vacuum.lisp"), "--env", str(VAC / "vacuum_plan.e"), "--json"]
+    args.append("--no-merge-assignments")  # the paper's 4 paths
     assert main(["verify", *args, "--cluster", "local:1"]) == 0
     captured = capsys.readouterr()
     data = json.loads(captured.out)

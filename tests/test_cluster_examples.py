@@ -92,9 +92,9 @@ def _params():
 @pytest.mark.parametrize("plan", list(_params()))
 def test_example_on_the_cluster(client, plan: str) -> None:
     path, env = EXAMPLES / plan, EXAMPLES / ENVS[plan]
-    verifier, _job = _verifier(path, env)
+    verifier, _job = _verifier(path, env, merge_assignments=True)  # the default search
     one = verifier.run()
-    verifier, job = _verifier(path, env)
+    verifier, job = _verifier(path, env, merge_assignments=True)
     split_after = 0.5 if plan in BIG else 0.0
     search = cluster.ClusterSearch(client, job, split_after)
     verifier.explorer = search

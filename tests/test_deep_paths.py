@@ -119,7 +119,7 @@ def test_a_cut_names_the_limit_and_its_flag(capsys) -> None:
     )
     data = json.loads(capsys.readouterr().out)
     assert (code, data["verdict"]) == (3, "unknown")
-    assert data["reasons"] == ["2 paths cut at depth 3 (--max-depth)"]
+    assert data["reasons"] == ["1 path cut at depth 3 (--max-depth)"]  # merged (2 split)
 
 
 def test_help_shows_the_limit_defaults() -> None:

@@ -44,7 +44,7 @@ CASES = {
         ROOT / "examples/supermarket/shopping_demo_mod1.lisp",
         ROOT / "examples/supermarket/shopping.e",
         "NoError",
-        "15",
+        "8",  # one merged path: the first article's wrong grasp (15 when split)
     ),
 }
 

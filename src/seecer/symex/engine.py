@@ -351,8 +351,8 @@ class SymbolicInterpreter(Lifting, Interpreter):
             else_value, else_writes, else_failed, else_log = self._side(e.else_, env)
             if externals.find_opaque((then_value, else_value)) is not None:
                 raise merge.Unmergeable()  # an external's value may be NIL: never an option
-            if (then_log or else_log) and (then_failed or else_failed):
-                raise merge.Unmergeable()  # a failure between performs: split
+            if (then_log or else_log) and (then_failed or else_failed or merge.failures_of(test)):
+                raise merge.Unmergeable()  # a failure between performs, or in the test: split
             value = _value_of(merge.merged(test, then_value, else_value), "(if ...)")
             writes = self._joined(test, then_writes, else_writes)
             if self.merge_heuristic and any(name in self._hot() for _, name, _ in writes):
