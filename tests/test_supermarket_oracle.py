@@ -11,6 +11,10 @@ Instances (the torso pinned Low in all):
   shop1  one article (Dove) somewhere on the middle row, the robot at DetectionPose or
          GraspPoseCentral: 8 initial states; every arm/grasp-pose branch of the plan
          (y = 1.1, 0.4, -0.4, -1.1) and both start poses (for mutant 2) occur.
+  shop3  the 3-article scaling instance: Dove on TopFarLeft, Heitmann on BottomFarRight,
+         Denkmit on MiddleFarLeft or MiddleRight, the robot at DetectionPose: 2 initial
+         states; the articles take the far-left, far-right and (Denkmit) far-left or
+         central branches, each a merged `when` with a padded timepoint on the other side.
   fill2  Dove (Top) on TableB, MiddleFarLeft or TopLeft, Heitmann (Middle) on
          TopFarLeft: 3 initial states; Heitmann occupies the first top section, so
          mutant 2 (which forgets the occupied places) collides.
@@ -99,6 +103,18 @@ def shop1_env() -> str:
     )
 
 
+def shop3_env() -> str:
+    """scaling/shopping_3.e with two articles pinned and Denkmit on the middle row."""
+    text = (SUPER / "scaling" / "shopping_3.e").read_text()
+    text = substitute(text, "load ../supermarket.e\n", f"load {SUPER / 'supermarket.e'}\n")
+    return text + (
+        "HoldsAt(At(Dove,TopFarLeft),0).\n"
+        "HoldsAt(At(Heitmann,BottomFarRight),0).\n"
+        "[place] HoldsAt(At(Denkmit,place),0) -> place=MiddleFarLeft | place=MiddleRight.\n"
+        "HoldsAt(RobotAt(DetectionPose),0).\n" + PIN_TORSO
+    )
+
+
 def fill2_env() -> str:
     """shelf_filling.e without Denkmit; Heitmann on TopFarLeft, Dove on one of three."""
     text = load_line((SUPER / "shelf_filling.e").read_text(), "supermarket.e")
@@ -134,6 +150,7 @@ class Instance:
 
 INSTANCES = {
     "shop1": Instance(one_article, shop1_env, 8),
+    "shop3": Instance(unchanged, shop3_env, 2),
     "fill2": Instance(two_objects, fill2_env, 3),
     "fill3": Instance(unchanged, fill3_env, 2),
 }
@@ -145,6 +162,7 @@ CASES = [
     ("shopping_demo_mod1.lisp", "shop1", Verdict.UNSAFE, "NoError", 6),
     # detects from where the robot starts: wrong unless that is the detection pose.
     ("shopping_demo_mod2.lisp", "shop1", Verdict.UNSAFE, "NoError", 4),
+    ("scaling/shopping_demo_3.lisp", "shop3", Verdict.SAFE, None, 0),
     ("shelf_filling.lisp", "fill2", Verdict.SAFE, None, 0),
     # puts Dove onto Heitmann unless Dove already stands in its row (TopLeft).
     ("shelf_filling_mod2.lisp", "fill2", Verdict.UNSAFE, "NoCollision", 2),
@@ -157,7 +175,7 @@ CASES = [
 def build(tmp_path: Path, plan: str, name: str) -> tuple[Path, Path]:
     """Write the reduced plan and environment (with binding.toml beside them)."""
     inst = INSTANCES[name]
-    plan_path = tmp_path / plan
+    plan_path = tmp_path / Path(plan).name
     plan_path.write_text(inst.reduce_plan((SUPER / plan).read_text()))
     env_path = tmp_path / f"{name}.e"
     env_path.write_text(inst.env())
