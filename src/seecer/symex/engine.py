@@ -22,7 +22,7 @@ from seecer.cpl.lispnatives import PASS_THROUGH
 from seecer.cpl.values import DesignatorValue, Pose, Vec3
 from seecer.errors import Span
 from seecer.symex import externals, merge, padding
-from seecer.symex.hot import hot_names
+from seecer.symex.hot import hot_names, written_names
 from seecer.symex.lifting import (
     _STRUCTURAL,
     NOT_HANDLED,
@@ -401,10 +401,25 @@ class SymbolicInterpreter(Lifting, Interpreter):
         if not self.merge_assignments:
             return False
         memo = self.cache.setdefault("mergeable", {})
-        if all(merge.mergeable(x, self.program, memo) for x in sides):
-            return True
-        memo = self.cache.setdefault("performing", {})
-        return self.merge_performs and all(merge.performing(x, self.program, memo) for x in sides)
+        if not all(merge.mergeable(x, self.program, memo) for x in sides):
+            memo = self.cache.setdefault("performing", {})
+            if not self.merge_performs:
+                return False
+            if not all(merge.performing(x, self.program, memo) for x in sides):
+                return False
+        return not self.merge_heuristic or not self._writes_hot(e)
+
+    def _writes_hot(self, e: c.If) -> bool:
+        """May a side write a variable the plan decides on later (`hot`)? Then the
+        branch splits without running its sides (the join would refuse it anyway)."""
+        known = self.cache.setdefault("writes hot", {})
+        found = known.get(id(e))
+        if found is None:
+            memo = self.cache.setdefault("written", {})
+            names = written_names(e.then, self.program, memo)
+            names |= written_names(e.else_, self.program, memo)
+            found = known[id(e)] = bool(names & self._hot())
+        return found
 
     def _merged_performs(
         self, test: Any, then_log: list[padding.PendingPerform], else_log: list

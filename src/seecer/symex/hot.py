@@ -133,3 +133,24 @@ class _Flows:
         found = self._mentions(fn.body)
         self._returns[name] = found
         return found
+
+
+def written_names(e: c.Expr, program: c.Program, memo: dict[str, frozenset[str]]) -> set[str]:
+    """The variable names `e` may assign (through the user functions it calls too):
+    a branch whose sides write a hot one is split without running them."""
+    out: set[str] = set()
+    stack = [e]
+    while stack:
+        x = stack.pop()
+        if isinstance(x, c.SetVar):
+            out.add(x.name)
+        elif isinstance(x, c.Call) and isinstance(x.fn, str) and x.fn in program.functions:
+            known = memo.get(x.fn)
+            if known is None:
+                memo[x.fn] = frozenset()  # recursion adds nothing new
+                known = memo[x.fn] = frozenset(
+                    written_names(program.functions[x.fn].body, program, memo)
+                )
+            out |= known
+        stack.extend(_children(x))
+    return out
