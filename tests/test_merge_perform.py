@@ -187,3 +187,12 @@ def test_vacuum_clean_if_dirty_is_one_path_and_agrees_with_concrete_runs(capsys)
         assert _failing(merged) == concrete_failing, name
     _, merged = _verify(str(VAC / "vacuum.lisp"), "--env", str(env))
     assert merged["paths"] == 1
+
+
+def test_the_text_report_names_the_side_the_model_takes(tmp_path: Path, capsys) -> None:
+    plan, env = _files(tmp_path, C_NEEDS_B)
+    assert main(["verify", str(plan), "--env", str(env)]) == 1
+    out = capsys.readouterr().out
+    assert "  merged branches (the side this model takes):\n" in out
+    assert f"    {plan}:3:5: else (its test fails here)\n      (when (eq ?p :a)\n" in out
+    assert "1: none (a merged branch side without it); 2: Go(C)" in out

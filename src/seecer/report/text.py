@@ -49,6 +49,14 @@ def _plan_lines(cx: Any) -> list[str]:
             out.append(f"    {step.file}:{step.line}:{step.column}: {step.what}")
             if step.source:
                 out.append(f"      {step.source}")
+    joined = [m for m in getattr(cx, "merged", ()) if m.kind == "joined"]
+    if joined:  # branches whose sides assigned or performed: the one this model takes
+        out.append("  merged branches (the side this model takes):")
+        for m in joined:
+            truth = "holds" if m.taken == "then" else "fails"
+            out.append(f"    {m.file}:{m.line}:{m.column}: {m.taken} (its test {truth} here)")
+            if m.source:
+                out.append(f"      {m.source}")
     if cx.actions:
         acts = "; ".join(
             f"{t}: {', '.join(evs) or 'none (a merged branch side without it)'}"

@@ -151,7 +151,7 @@ class Merged:
     file: str
     line: int
     column: int
-    kind: str  # branch, perform
+    kind: str  # branch, joined, perform
     taken: str  # then/else (a branch), the designator performed (a perform)
     source: str = ""
     anchor: str = ""  # the id of its plan line in the report ("" if not shown)
@@ -163,7 +163,7 @@ class Merged:
     @property
     def shown(self) -> str:
         """What held in the model: `then (condition true in this model)`."""
-        if self.kind == "branch":
+        if self.kind in ("branch", "joined"):
             truth = {"then": "true", "else": "false"}.get(self.taken)
             return f"{self.taken} (condition {truth} in this model)" if truth else self.taken
         return f"{self.taken} (the option performed in this model)"

@@ -383,8 +383,9 @@ class SymbolicInterpreter(Lifting, Interpreter):
             else:
                 self._settle_failures(failed, "(if ...)", e.span)
         note = getattr(self.sym_world, "merged_branch", None)
-        if note is not None and not self.speculating:
-            note(e.span, merge.when_true(test))  # for reports: which side a model takes
+        if note is not None and not self.speculating:  # for reports: which side a model takes
+            kind = "joined" if writes or then_log or else_log else "branch"
+            note(e.span, merge.when_true(test), kind)
         return value
 
     def _hot(self) -> frozenset[str]:

@@ -99,7 +99,7 @@ class MergedStep:
     file: str
     line: int
     column: int
-    kind: str  # "branch" or "perform"
+    kind: str  # "branch", "joined" (its sides assigned or performed) or "perform"
     taken: str
     source: str = ""  # the plan line, as for a PathStep
     time: int | None = None  # a perform: the timepoint of its event

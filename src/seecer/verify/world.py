@@ -160,10 +160,11 @@ class PlanWorld:
             path.merges.append(("perform", p.span, p.step, shown))
         return True
 
-    def merged_branch(self, span: Any, when_true: Expr) -> None:
-        """A branch merged into one value (for reports: which side a model takes)."""
+    def merged_branch(self, span: Any, when_true: Expr, kind: str = "branch") -> None:
+        """A branch merged into one value, or (`joined`) one whose sides assigned or
+        performed and went on as one path (for reports: which side a model takes)."""
         self._path().merges.append(
-            ("branch", span, None, [("then", when_true), ("else", negation(when_true))])
+            (kind, span, None, [("then", when_true), ("else", negation(when_true))])
         )
 
     def _pend(
