@@ -2,9 +2,10 @@
 
     python benchmarks/cluster.py [--only NAME]... [--timeout S] [--split-after S] [--json]
 
-For each instance (Shelf Filling with 3, 4 and 5 objects, and the Shopping Demo
-with 5 articles, the sweep's largest instance over 60 s; see
-examples/supermarket/scaling/): wall time of the sequential search, of
+For each instance (Shelf Filling with 3 to 6 objects: with branches that perform
+merged, the Shopping Demo is one path at every size, so Shelf Filling 6 is the
+sweep's largest instance over 60 s; `--only shopping_demo_5` still runs the
+5-article one; see examples/supermarket/scaling/): wall time of the sequential search, of
 `--cluster local:1` and of `--cluster local:2`, side by side, each in this run,
 all with the default search (every property until it has a counterexample);
 the tasks the cluster search created, the share of the workers' time spent
@@ -50,8 +51,10 @@ INSTANCES = {
     "shelf_filling_3": ("shelf_filling_3.lisp", "shelf_filling_3.e"),
     "shelf_filling_4": ("shelf_filling_4.lisp", "shelf_filling_4.e"),
     "shelf_filling_5": ("shelf_filling_5.lisp", "shelf_filling_5.e"),
+    "shelf_filling_6": ("shelf_filling_6.lisp", "shelf_filling_6.e"),
     "shopping_demo_5": ("shopping_demo_5.lisp", "shopping_5.e"),
 }
+DEFAULT = ["shelf_filling_3", "shelf_filling_4", "shelf_filling_5", "shelf_filling_6"]
 MACHINES = (1, 2, 4, 8, 16)
 
 
@@ -237,7 +240,7 @@ def main() -> int:
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args()
     rows = []
-    for name in args.only or list(INSTANCES):
+    for name in args.only or DEFAULT:
         print(f"measuring {name} ...", file=sys.stderr, flush=True)
         rows.append(measure(name, args.timeout, args.split_after))
         print(json.dumps(rows[-1]), file=sys.stderr, flush=True)  # each row when done
