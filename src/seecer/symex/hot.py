@@ -35,6 +35,15 @@ def _children(e: object) -> Iterator[c.Expr]:
         yield from _forms(v)
 
 
+def _subforms(e: c.Expr) -> Iterator[c.Expr]:
+    """`e` and every form inside it (each once per occurrence, parents first)."""
+    stack = [e]
+    while stack:
+        x = stack.pop()
+        yield x
+        stack.extend(_children(x))
+
+
 def _forms(v: object) -> Iterator[c.Expr]:
     if isinstance(v, tuple):
         for x in v:
@@ -73,9 +82,7 @@ class _Flows:
         return frozenset(hot)
 
     def _walk(self, e: c.Expr) -> None:
-        stack = [e]
-        while stack:
-            x = stack.pop()
+        for x in _subforms(e):
             if isinstance(x, (c.If, c.Loop)):
                 self.tested |= self._mentions(x.test)
             elif isinstance(x, c.SetVar):
@@ -94,7 +101,6 @@ class _Flows:
                             self._flow(fn.params.rest, arg)
             elif isinstance(x, (c.Apply, c.Lambda, c.FunctionRef)):
                 self._opaque_calls(x)
-            stack.extend(_children(x))
 
     def _opaque_calls(self, x: c.Expr) -> None:
         """A function value called (`funcall`, `mapcar #'f`): its parameters may get
@@ -110,14 +116,11 @@ class _Flows:
     def _mentions(self, e: c.Expr) -> frozenset[str]:
         """The names whose values may flow into `e`'s value (or its test)."""
         out: set[str] = set()
-        stack = [e]
-        while stack:
-            x = stack.pop()
+        for x in _subforms(e):
             if isinstance(x, c.VarRef):
                 out.add(x.name)
             elif isinstance(x, c.Call) and isinstance(x.fn, str):
                 out |= self._returned(x.fn)
-            stack.extend(_children(x))
         return frozenset(out)
 
     def _returned(self, name: str) -> frozenset[str]:
@@ -139,9 +142,7 @@ def written_names(e: c.Expr, program: c.Program, memo: dict[str, frozenset[str]]
     """The variable names `e` may assign (through the user functions it calls too):
     a branch whose sides write a hot one is split without running them."""
     out: set[str] = set()
-    stack = [e]
-    while stack:
-        x = stack.pop()
+    for x in _subforms(e):
         if isinstance(x, c.SetVar):
             out.add(x.name)
         elif isinstance(x, c.Call) and isinstance(x.fn, str) and x.fn in program.functions:
@@ -152,5 +153,4 @@ def written_names(e: c.Expr, program: c.Program, memo: dict[str, frozenset[str]]
                     written_names(program.functions[x.fn].body, program, memo)
                 )
             out |= known
-        stack.extend(_children(x))
     return out
